@@ -1,1 +1,34 @@
-pub fn placeholder() {}
+//! Kinematics, dynamics and control of the H4 parallel robot.
+//!
+//! The model follows Choi et al., "Design and Control of a Novel 4-DOFs Parallel Robot H4"
+//! (ICRA 2003), completed by `shared/design/h4-model.md`. Equation numbers in the docs are the
+//! paper's. f64 and SI units throughout; angles in radians.
+
+mod kinematics;
+mod linalg;
+mod params;
+mod pose;
+
+pub use kinematics::Branch;
+pub use kinematics::Configuration;
+pub use kinematics::FkError;
+pub use kinematics::FkSettings;
+pub use kinematics::IkError;
+pub use kinematics::Leg;
+pub use kinematics::Robot;
+pub use kinematics::RobotPoints;
+pub use kinematics::SingularityError;
+pub use kinematics::SingularityMeasures;
+pub use kinematics::WorkingMode;
+pub use kinematics::WorkspaceCell;
+pub use kinematics::WorkspaceSlice;
+pub use params::Friction;
+pub use params::Gains;
+pub use params::Geometry;
+pub use params::Inertia;
+pub use params::Limits;
+pub use params::Params;
+pub use params::ParamsError;
+pub use pose::PlatePose;
+
+pub use glam::{DMat4, DVec3, DVec4};

@@ -1,0 +1,210 @@
+//! One configuration (θ, X) and its velocity model A·Ẋ = B·θ̇ (h4-model.md, Velocity model).
+
+use glam::{DMat4, DVec3, DVec4};
+
+use super::Robot;
+use crate::linalg;
+use crate::pose::PlatePose;
+
+/// Below this Hadamard ratio |det A|/Π‖row‖, A is treated as singular.
+const PARALLEL_SINGULAR_RATIO: f64 = 1e-9;
+/// Below this |B_ii|/(L·M), leg i is treated as serially singular.
+const SERIAL_SINGULAR_RATIO: f64 = 1e-9;
+
+/// Why the velocity model cannot be inverted at a configuration.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum SingularityError {
+    #[error("parallel singularity: A is singular (|det A| ratio {ratio:.1e})")]
+    Parallel { ratio: f64 },
+    #[error("serial singularity on leg {leg}: arm and rod are aligned")]
+    Serial { leg: usize },
+}
+
+/// Geometry and velocity model at one (θ, X); build with [`Robot::configuration`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Configuration {
+    pub theta: DVec4,
+    pub pose: PlatePose,
+    /// Elbows B_i.
+    pub elbows: [DVec3; 4],
+    /// ∂B_i/∂θ_i = y_ai × (B_i − A_i).
+    pub elbow_tangents: [DVec3; 4],
+    /// Arm vectors B_i − A_i (so ∂²B_i/∂θ_i² = −(B_i − A_i)).
+    pub arms: [DVec3; 4],
+    /// Rod vectors s_i = C_i − B_i.
+    pub rods: [DVec3; 4],
+    /// r_k = D_k − O_t.
+    pub joint_offsets: [DVec3; 2],
+    /// Which joint each leg hangs on.
+    pub leg_joint: [usize; 4],
+    /// Row i = [s_iᵀ, s_iᵀ(z_b × r_k)].
+    pub a: DMat4,
+    /// Diagonal of B: B_ii = s_iᵀ ∂B_i/∂θ_i.
+    pub b: DVec4,
+    a_inverse: Option<DMat4>,
+    arm_length_m: f64,
+    rod_length_m: f64,
+}
+
+impl Robot {
+    /// Evaluates positions, A and B at (θ, X). X need not satisfy the closure exactly.
+    pub fn configuration(&self, theta: DVec4, pose: &PlatePose) -> Configuration {
+        let g = &self.params().geometry;
+        let joint_offsets = self.joint_offsets(pose.alpha_rad);
+        let legs = self.legs();
+        let mut elbows = [DVec3::ZERO; 4];
+        let mut tangents = [DVec3::ZERO; 4];
+        let mut arms = [DVec3::ZERO; 4];
+        let mut rods = [DVec3::ZERO; 4];
+        let mut rows = [DVec4::ZERO; 4];
+        let mut b = [0.0; 4];
+        for i in 0..4 {
+            let leg = &legs[i];
+            let (s, c) = theta[i].sin_cos();
+            let arm = g.arm_length_m * (c * leg.radial_axis - DVec3::new(0.0, 0.0, s));
+            let elbow = leg.motor_in_base + arm;
+            let tangent = leg.motor_axis.cross(arm);
+            let r = joint_offsets[leg.joint];
+            let attachment = pose.position + r + leg.attachment_from_joint;
+            let rod = attachment - elbow;
+            // s·(z × r) = s_y r_x − s_x r_y.
+            rows[i] = rod.extend(rod.y * r.x - rod.x * r.y);
+            b[i] = rod.dot(tangent);
+            elbows[i] = elbow;
+            tangents[i] = tangent;
+            arms[i] = arm;
+            rods[i] = rod;
+        }
+        let a = linalg::from_rows(rows);
+        let a_inverse = (linalg::hadamard_ratio(&a) > PARALLEL_SINGULAR_RATIO).then(|| a.inverse());
+        Configuration {
+            theta,
+            pose: *pose,
+            elbows,
+            elbow_tangents: tangents,
+            arms,
+            rods,
+            joint_offsets,
+            leg_joint: legs.map(|l| l.joint),
+            a,
+            b: DVec4::from_array(b),
+            a_inverse,
+            arm_length_m: g.arm_length_m,
+            rod_length_m: g.rod_length_m,
+        }
+    }
+}
+
+impl Configuration {
+    /// Closure residuals |B_iC_i| − M of eq. (1), in metres.
+    pub fn closure_errors_m(&self) -> DVec4 {
+        DVec4::from_array(self.rods.map(|s| s.length() - self.rod_length_m))
+    }
+
+    /// A⁻¹, or the parallel singularity.
+    pub fn a_inverse(&self) -> Result<&DMat4, SingularityError> {
+        self.a_inverse.as_ref().ok_or(SingularityError::Parallel {
+            ratio: linalg::hadamard_ratio(&self.a),
+        })
+    }
+
+    /// Checks B for a serial singularity.
+    pub fn check_serial(&self) -> Result<(), SingularityError> {
+        let scale = self.arm_length_m * self.rod_length_m;
+        match (0..4).find(|&i| self.b[i].abs() < SERIAL_SINGULAR_RATIO * scale) {
+            Some(i) => Err(SingularityError::Serial { leg: i + 1 }),
+            None => Ok(()),
+        }
+    }
+
+    /// J = A⁻¹B, so Ẋ = J·θ̇.
+    pub fn jacobian(&self) -> Result<DMat4, SingularityError> {
+        Ok(*self.a_inverse()? * linalg::diag(self.b))
+    }
+
+    /// Ẋ = A⁻¹B·θ̇.
+    pub fn twist(&self, theta_dot: DVec4) -> Result<DVec4, SingularityError> {
+        Ok(*self.a_inverse()? * (self.b * theta_dot))
+    }
+
+    /// θ̇ = B⁻¹A·Ẋ.
+    pub fn joint_rates(&self, twist: DVec4) -> Result<DVec4, SingularityError> {
+        self.check_serial()?;
+        Ok((self.a * twist) / self.b)
+    }
+
+    /// The velocity-product term c of the differentiated closure, A·Ẍ = B·θ̈ + c:
+    /// c_i = θ̇_i² s_i·∂²B_i/∂θ_i² + α̇² s_i·r_k − |Ċ_i − Ḃ_i|².
+    pub fn acceleration_bias(&self, theta_dot: DVec4, twist: DVec4) -> DVec4 {
+        let velocity = twist.truncate();
+        let alpha_dot = twist.w;
+        DVec4::from_array(std::array::from_fn(|i| {
+            let r = self.joint_offsets[self.leg_joint[i]];
+            let s = self.rods[i];
+            let v_c = velocity + alpha_dot * DVec3::new(-r.y, r.x, 0.0);
+            let v_b = theta_dot[i] * self.elbow_tangents[i];
+            let rel = v_c - v_b;
+            -theta_dot[i] * theta_dot[i] * s.dot(self.arms[i]) + alpha_dot * alpha_dot * s.dot(r)
+                - rel.length_squared()
+        }))
+    }
+
+    /// J̇θ̇ = A⁻¹c: the plate acceleration when θ̈ = 0.
+    pub fn twist_rate_bias(&self, theta_dot: DVec4, twist: DVec4) -> Result<DVec4, SingularityError> {
+        Ok(*self.a_inverse()? * self.acceleration_bias(theta_dot, twist))
+    }
+
+    /// θ̈ = B⁻¹(A·Ẍ − c).
+    pub fn joint_accelerations(
+        &self,
+        theta_dot: DVec4,
+        twist: DVec4,
+        twist_rate: DVec4,
+    ) -> Result<DVec4, SingularityError> {
+        self.check_serial()?;
+        Ok((self.a * twist_rate - self.acceleration_bias(theta_dot, twist)) / self.b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::WorkingMode;
+
+    fn at_home(alpha_deg: f64) -> Configuration {
+        let robot = Robot::new(Params::default()).unwrap();
+        let pose = PlatePose::new(DVec3::new(0.0, 0.0, -0.52), alpha_deg.to_radians());
+        let theta = robot
+            .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+            .unwrap();
+        robot.configuration(theta, &pose)
+    }
+
+    /// h4-model.md: ẋ = 0.1418(−θ̇1 − θ̇2 + θ̇3 + θ̇4), ẏ = 0.1418(θ̇1 − θ̇2 − θ̇3 + θ̇4),
+    /// ż = −0.0850 Σθ̇, α̇ = 2.025(θ̇1 − θ̇2 + θ̇3 − θ̇4) at home.
+    #[test]
+    fn jacobian_at_home_matches_the_spec() {
+        let j = at_home(0.0).jacobian().unwrap();
+        let expected = [
+            [-0.1418, -0.1418, 0.1418, 0.1418],
+            [0.1418, -0.1418, -0.1418, 0.1418],
+            [-0.0850, -0.0850, -0.0850, -0.0850],
+            [2.025, -2.025, 2.025, -2.025],
+        ];
+        for (r, row) in expected.iter().enumerate() {
+            for (c, want) in row.iter().enumerate() {
+                let got = linalg::at(&j, r, c);
+                assert!((got - want).abs() < 6e-4 * want.abs().max(1.0), "J[{r}][{c}] = {got}");
+            }
+        }
+    }
+
+    #[test]
+    fn condition_of_a_grows_towards_ninety_degrees() {
+        for (alpha, cond) in [(0.0, 24.0), (40.0, 31.0), (-60.0, 47.0), (80.0, 130.0)] {
+            let got = at_home(alpha).singularity_measures().cond_a;
+            assert!((got - cond).abs() < 0.04 * cond, "cond(A) at {alpha}° = {got}");
+        }
+    }
+}

@@ -1,0 +1,153 @@
+//! Forward kinematics by Newton–Raphson on the closure equations (paper §3.3).
+//!
+//! f_i(X) = |C_i(X) − B_i(θ)|² − M², whose Jacobian ∂f/∂X is 2A.
+
+use glam::DVec4;
+
+use super::{Robot, WorkingMode};
+use crate::pose::PlatePose;
+
+/// Newton–Raphson settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FkSettings {
+    /// Converged when every closure error ||B_iC_i| − M| is below this (m). Default 1e-12.
+    pub tolerance_m: f64,
+    /// Iterations allowed from a warm start. Default 25.
+    pub max_iterations: usize,
+    /// Sub-steps of the continuation path used from a cold start. Default 16.
+    pub continuation_steps: usize,
+}
+
+impl Default for FkSettings {
+    fn default() -> Self {
+        Self {
+            tolerance_m: 1e-12,
+            max_iterations: 25,
+            continuation_steps: 16,
+        }
+    }
+}
+
+/// Why forward kinematics failed.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum FkError {
+    #[error("the motor angles are not finite")]
+    NonFinite,
+    #[error("forward kinematics did not converge after {iterations} iterations (closure error {residual_m:.2e} m)")]
+    NotConverged { iterations: usize, residual_m: f64 },
+    #[error("forward kinematics met a parallel singularity")]
+    Singular,
+}
+
+impl Robot {
+    /// Warm-started forward kinematics: the plate pose for motor angles θ, starting from `guess`
+    /// (the last known pose). Converges quadratically in a few iterations near the answer.
+    pub fn forward_kinematics(
+        &self,
+        theta: DVec4,
+        guess: &PlatePose,
+        settings: &FkSettings,
+    ) -> Result<PlatePose, FkError> {
+        if !theta.is_finite() || !guess.is_finite() {
+            return Err(FkError::NonFinite);
+        }
+        let m = self.params().geometry.rod_length_m;
+        let mut x = guess.to_vec4();
+        let mut residual = f64::INFINITY;
+        for iteration in 0..=settings.max_iterations {
+            let cfg = self.configuration(theta, &PlatePose::from_vec4(x));
+            let f = DVec4::from_array(cfg.rods.map(|s| s.length_squared() - m * m));
+            // ||s| − M| = |f| / (|s| + M) ≈ |f| / 2M.
+            residual = (f.abs() / (2.0 * m)).max_element();
+            if !residual.is_finite() {
+                break;
+            }
+            if residual < settings.tolerance_m {
+                return Ok(PlatePose::from_vec4(x));
+            }
+            if iteration == settings.max_iterations {
+                break;
+            }
+            let Ok(a_inv) = cfg.a_inverse() else {
+                return Err(FkError::Singular);
+            };
+            let step = -(*a_inv * f) * 0.5;
+            // Limit a step to a fraction of the rod length so a bad guess cannot fly away.
+            let limit = 0.25 * m;
+            let len = step.truncate().length().max(step.w.abs() * m);
+            let scale = if len > limit { limit / len } else { 1.0 };
+            x += step * scale;
+        }
+        Err(FkError::NotConverged {
+            iterations: settings.max_iterations,
+            residual_m: residual,
+        })
+    }
+
+    /// Forward kinematics without a guess: follows θ from the home configuration in small
+    /// steps (continuation), so it lands on the home assembly mode (plate below the base).
+    pub fn forward_kinematics_cold(
+        &self,
+        theta: DVec4,
+        settings: &FkSettings,
+    ) -> Result<PlatePose, FkError> {
+        if !theta.is_finite() {
+            return Err(FkError::NonFinite);
+        }
+        let home = self.params().geometry.home;
+        let Ok(theta_home) = self.inverse_kinematics(&home, WorkingMode::ELBOW_OUT) else {
+            return Err(FkError::NotConverged {
+                iterations: 0,
+                residual_m: f64::INFINITY,
+            });
+        };
+        let mut pose = home;
+        let steps = settings.continuation_steps.max(1);
+        let mut done = 0.0;
+        let mut stride = 1.0 / steps as f64;
+        while done < 1.0 {
+            let next = (done + stride).min(1.0);
+            let theta_next = theta_home + (theta - theta_home) * next;
+            match self.forward_kinematics(theta_next, &pose, settings) {
+                Ok(p) => {
+                    pose = p;
+                    done = next;
+                }
+                Err(e) if stride < 1e-4 => return Err(e),
+                Err(_) => stride *= 0.5,
+            }
+        }
+        Ok(pose)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use glam::DVec3;
+
+    #[test]
+    fn cold_start_recovers_an_off_centre_pose() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let pose = PlatePose::new(DVec3::new(0.12, -0.08, -0.45), 0.4);
+        let theta = robot
+            .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+            .unwrap();
+        let found = robot
+            .forward_kinematics_cold(theta, &FkSettings::default())
+            .unwrap();
+        assert!((found.position - pose.position).length() < 1e-10);
+        assert!((found.alpha_rad - pose.alpha_rad).abs() < 1e-10);
+    }
+
+    #[test]
+    fn non_finite_angles_are_an_error() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let theta = DVec4::new(f64::NAN, 0.0, 0.0, 0.0);
+        assert_eq!(
+            robot.forward_kinematics(theta, &PlatePose::default(), &FkSettings::default()),
+            Err(FkError::NonFinite)
+        );
+    }
+}

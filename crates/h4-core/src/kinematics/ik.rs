@@ -1,0 +1,191 @@
+//! Inverse kinematics, paper eq. (2), with a working mode per leg.
+
+use glam::DVec4;
+
+use super::Robot;
+use crate::pose::PlatePose;
+
+/// Which root of eq. (2) a leg uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Branch {
+    /// The "−" root: the elbow points outward (the working mode; 36.3° at home).
+    #[default]
+    ElbowOut,
+    /// The "+" root: the arm folds inward.
+    ElbowIn,
+}
+
+/// One branch per leg: 2⁴ = 16 working modes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct WorkingMode(pub [Branch; 4]);
+
+impl WorkingMode {
+    /// All legs elbow-out.
+    pub const ELBOW_OUT: Self = Self([Branch::ElbowOut; 4]);
+
+    /// Mode number 0..16: bit i set means leg i+1 is elbow-in.
+    pub fn index(&self) -> u8 {
+        self.0
+            .iter()
+            .enumerate()
+            .map(|(i, b)| u8::from(*b == Branch::ElbowIn) << i)
+            .sum()
+    }
+
+    /// The mode with the given number (only the low 4 bits are used).
+    pub fn from_index(index: u8) -> Self {
+        Self(std::array::from_fn(|i| {
+            if index >> i & 1 == 1 {
+                Branch::ElbowIn
+            } else {
+                Branch::ElbowOut
+            }
+        }))
+    }
+}
+
+/// Why a pose has no inverse kinematic solution.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum IkError {
+    #[error("the pose is not a finite number")]
+    NonFinite,
+    /// Eq. (2) has a negative discriminant: the rod cannot span from the arm circle to C_i.
+    #[error("leg {leg} cannot reach: the plate is {excess_m:.4} m {}", if *.too_far { "too far" } else { "too close" })]
+    Unreachable {
+        /// Leg number 1..=4.
+        leg: usize,
+        /// How far C_i lies outside the reachable shell (m, > 0).
+        excess_m: f64,
+        /// True when C_i is beyond reach, false when it is too close to the motor.
+        too_far: bool,
+    },
+    /// The solution violates the arm's mechanical stops.
+    #[error("leg {leg} would need {:.1}°, outside the arm stops [{:.0}°, {:.0}°]", .angle_rad.to_degrees(), .min_rad.to_degrees(), .max_rad.to_degrees())]
+    OutOfRange {
+        leg: usize,
+        angle_rad: f64,
+        min_rad: f64,
+        max_rad: f64,
+    },
+}
+
+impl Robot {
+    /// Arm angle of one leg for a pose, eq. (2), ignoring the arm stops.
+    pub fn leg_angle(&self, leg: usize, pose: &PlatePose, branch: Branch) -> Result<f64, IkError> {
+        if !pose.is_finite() {
+            return Err(IkError::NonFinite);
+        }
+        let c = self.attachments(pose)[leg];
+        let p = self.in_motor_frame(leg, c);
+        let (lambda, rho, mu) = (p.x, p.y, p.z);
+        let g = &self.params().geometry;
+        let (l, m) = (g.arm_length_m, g.rod_length_m);
+        let w = (l * l - m * m + lambda * lambda + rho * rho + mu * mu) / (2.0 * l);
+        let discriminant = mu * mu + lambda * lambda - w * w;
+        if discriminant < 0.0 {
+            // Distance from C_i to the circle swept by B_i, nearest and farthest.
+            let q = lambda.hypot(mu);
+            let near = (q - l).hypot(rho);
+            let far = (q + l).hypot(rho);
+            let (excess_m, too_far) = if near > m {
+                (near - m, true)
+            } else {
+                ((m - far).max(0.0), false)
+            };
+            return Err(IkError::Unreachable {
+                leg: leg + 1,
+                excess_m,
+                too_far,
+            });
+        }
+        let root = discriminant.sqrt();
+        let numerator = match branch {
+            Branch::ElbowOut => -mu - root,
+            Branch::ElbowIn => -mu + root,
+        };
+        // θ = 2 atan(num / (λ + W)); atan2 keeps the half-angle right when λ + W ≤ 0.
+        let theta = 2.0 * numerator.atan2(lambda + w);
+        Ok(wrap_angle(theta))
+    }
+
+    /// Motor angles for a pose in a working mode, eq. (2), checked against the arm stops.
+    pub fn inverse_kinematics(&self, pose: &PlatePose, mode: WorkingMode) -> Result<DVec4, IkError> {
+        let mut theta = [0.0; 4];
+        let limits = &self.params().limits;
+        for (leg, angle) in theta.iter_mut().enumerate() {
+            let a = self.leg_angle(leg, pose, mode.0[leg])?;
+            if a < limits.arm_min_rad || a > limits.arm_max_rad {
+                return Err(IkError::OutOfRange {
+                    leg: leg + 1,
+                    angle_rad: a,
+                    min_rad: limits.arm_min_rad,
+                    max_rad: limits.arm_max_rad,
+                });
+            }
+            *angle = a;
+        }
+        Ok(DVec4::from_array(theta))
+    }
+}
+
+/// Wraps an angle into (−π, π].
+pub(crate) fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = a.rem_euclid(TAU);
+    if w > PI {
+        w - TAU
+    } else {
+        w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use glam::DVec3;
+
+    #[test]
+    fn home_pose_gives_36_3_degrees_on_every_leg() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let theta = robot
+            .inverse_kinematics(&PlatePose::default(), WorkingMode::ELBOW_OUT)
+            .unwrap();
+        for a in theta.to_array() {
+            assert!((a.to_degrees() - 36.3).abs() < 0.05, "{}", a.to_degrees());
+        }
+    }
+
+    #[test]
+    fn far_pose_is_unreachable_with_leg_and_margin() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let pose = PlatePose::new(DVec3::new(0.0, 0.0, -1.2), 0.0);
+        match robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT) {
+            Err(IkError::Unreachable {
+                leg,
+                excess_m,
+                too_far,
+            }) => {
+                assert_eq!(leg, 1);
+                assert!(too_far);
+                assert!(excess_m > 0.3 && excess_m < 0.6, "{excess_m}");
+            }
+            other => panic!("expected unreachable, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn elbow_in_mode_folds_past_the_stops_at_home() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let mode = WorkingMode::from_index(0b0001);
+        assert_eq!(mode.index(), 1);
+        let err = robot.inverse_kinematics(&PlatePose::default(), mode);
+        assert!(matches!(err, Err(IkError::OutOfRange { leg: 1, .. })), "{err:?}");
+        let a = robot
+            .leg_angle(0, &PlatePose::default(), Branch::ElbowIn)
+            .unwrap();
+        assert!(a.to_degrees() > 150.0);
+    }
+}

@@ -1,0 +1,15 @@
+//! Kinematics of the H4: geometry, inverse and forward position, velocity and singularities.
+
+mod configuration;
+mod fk;
+mod ik;
+mod robot;
+mod singularity;
+mod workspace;
+
+pub use configuration::{Configuration, SingularityError};
+pub use fk::{FkError, FkSettings};
+pub use ik::{Branch, IkError, WorkingMode};
+pub use robot::{Leg, Robot, RobotPoints};
+pub use singularity::SingularityMeasures;
+pub use workspace::{WorkspaceCell, WorkspaceSlice};
