@@ -1,0 +1,152 @@
+//! Builds the 3D scene of the H4 (and its surroundings) from the robot's points.
+
+use egui::Color32;
+use glam::{DVec3, Quat, Vec3};
+
+use crate::robot_points::RobotPoints;
+use crate::view3d::Scene;
+
+/// Height of the drawn floor grid (below the tool tip at the home pose).
+pub const FLOOR_Z_M: f32 = -0.64;
+/// Spacing of the parallelogram rods along the motor axis (visual only).
+const ROD_SPACING_M: f32 = 0.06;
+
+mod palette {
+    use egui::Color32;
+    pub const FRAME: Color32 = Color32::from_rgb(92, 98, 108);
+    pub const MOTOR: Color32 = Color32::from_rgb(34, 37, 44);
+    pub const MOTOR_CAP: Color32 = Color32::from_rgb(150, 155, 165);
+    pub const ARM: Color32 = Color32::from_rgb(232, 140, 40);
+    pub const ROD: Color32 = Color32::from_rgb(205, 210, 218);
+    pub const BALL: Color32 = Color32::from_rgb(210, 175, 80);
+    pub const LATERAL: Color32 = Color32::from_rgb(40, 150, 160);
+    pub const CENTRAL: Color32 = Color32::from_rgb(60, 110, 210);
+    pub const REVOLUTE: Color32 = Color32::from_rgb(200, 60, 60);
+    pub const TOOL: Color32 = Color32::from_rgb(225, 225, 230);
+    pub const TOOL_MARK: Color32 = Color32::from_rgb(230, 50, 50);
+    pub const SHADOW: Color32 = Color32::from_rgb(24, 26, 30);
+    pub const GRID: Color32 = Color32::from_rgba_premultiplied(70, 76, 86, 255);
+    pub const GRID_MAJOR: Color32 = Color32::from_rgba_premultiplied(100, 108, 120, 255);
+}
+
+fn f(p: DVec3) -> Vec3 {
+    p.as_vec3()
+}
+
+/// Unit motor axis y_ai = (−sin φ_i, cos φ_i, 0) of a motor at point A_i.
+fn motor_axis(a: Vec3) -> Vec3 {
+    let azimuth = a.y.atan2(a.x);
+    Vec3::new(-azimuth.sin(), azimuth.cos(), 0.0)
+}
+
+/// Floor grid (10 cm squares, 50 cm lines brighter) and base-frame axes at the floor origin.
+pub fn add_floor(scene: &mut Scene) {
+    let half = 0.5_f32;
+    let step = 0.05_f32;
+    let n = (2.0 * half / step).round() as i32;
+    for k in 0..=n {
+        let t = -half + k as f32 * step;
+        let color = if k % 10 == 0 {
+            palette::GRID_MAJOR
+        } else {
+            palette::GRID
+        };
+        scene.segment(
+            Vec3::new(t, -half, FLOOR_Z_M),
+            Vec3::new(t, half, FLOOR_Z_M),
+            color,
+        );
+        scene.segment(
+            Vec3::new(-half, t, FLOOR_Z_M),
+            Vec3::new(half, t, FLOOR_Z_M),
+            color,
+        );
+    }
+    let o = Vec3::new(0.0, 0.0, FLOOR_Z_M + 0.001);
+    let len = 0.12;
+    for (axis, color) in [
+        (Vec3::X, Color32::from_rgb(220, 60, 60)),
+        (Vec3::Y, Color32::from_rgb(70, 190, 80)),
+        (Vec3::Z, Color32::from_rgb(70, 120, 230)),
+    ] {
+        scene.cylinder(o, o + len * axis, 0.004, color);
+        scene.sphere(o + len * axis, 0.007, color);
+    }
+}
+
+/// The robot: frame, motors, arms, parallelogram rods, ball joints, traveling plate and tool.
+pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
+    // Frame the motors hang from.
+    scene.cuboid(
+        Vec3::new(0.0, 0.0, 0.075),
+        Vec3::new(0.25, 0.25, 0.008),
+        Quat::from_rotation_z(core::f32::consts::FRAC_PI_4),
+        palette::FRAME,
+    );
+    let half_rod = 0.5 * ROD_SPACING_M;
+    for i in 0..4 {
+        let a = f(p.motors[i]);
+        let b = f(p.elbows[i]);
+        let c = f(p.plate[i]);
+        let y = motor_axis(a);
+        // Motor body beside the arm, on its axis, and a bracket up to the frame.
+        scene.cylinder(a + 0.03 * y, a + 0.12 * y, 0.042, palette::MOTOR);
+        scene.cylinder(a + 0.12 * y, a + 0.125 * y, 0.03, palette::MOTOR_CAP);
+        scene.cuboid(
+            a + 0.075 * y + Vec3::new(0.0, 0.0, 0.045),
+            Vec3::new(0.02, 0.035, 0.03),
+            Quat::from_rotation_z(y.y.atan2(y.x) - core::f32::consts::FRAC_PI_2),
+            palette::FRAME,
+        );
+        scene.cylinder(a - 0.022 * y, a + 0.03 * y, 0.024, palette::MOTOR_CAP);
+        // Arm and elbow bar.
+        scene.capsule(a, b, 0.012, palette::ARM);
+        scene.cylinder(b - half_rod * y, b + half_rod * y, 0.008, palette::ARM);
+        scene.cylinder(c - half_rod * y, c + half_rod * y, 0.007, palette::LATERAL);
+        // Parallelogram: two rods with ball joints at both ends.
+        for side in [-1.0, 1.0] {
+            let off = side * half_rod * y;
+            scene.cylinder(b + off, c + off, 0.0055, palette::ROD);
+            scene.sphere(b + off, 0.011, palette::BALL);
+            scene.sphere(c + off, 0.011, palette::BALL);
+        }
+    }
+    // Lateral bars: C1–C2 through D1 and C3–C4 through D2.
+    scene.capsule(f(p.plate[0]), f(p.plate[1]), 0.011, palette::LATERAL);
+    scene.capsule(f(p.plate[2]), f(p.plate[3]), 0.011, palette::LATERAL);
+    // Revolute joints (vertical axes) and the central bar.
+    let up = Vec3::new(0.0, 0.0, 0.022);
+    for d in p.joints.map(f) {
+        scene.cylinder(d - up, d + up, 0.016, palette::REVOLUTE);
+    }
+    let o = f(p.center);
+    let alpha = p.alpha_rad as f32;
+    scene.cuboid(
+        o - Vec3::new(0.0, 0.0, 0.014),
+        Vec3::new(0.095, 0.02, 0.008),
+        Quat::from_rotation_z(alpha),
+        palette::CENTRAL,
+    );
+    // Tool: shaft down from the central bar, a disc, and a pointer showing its rotation.
+    let tool = p.tool_rad as f32;
+    let tip = o - Vec3::new(0.0, 0.0, 0.085);
+    scene.cylinder(o - Vec3::new(0.0, 0.0, 0.02), tip, 0.009, palette::TOOL);
+    let disc = o - Vec3::new(0.0, 0.0, 0.05);
+    scene.cylinder(disc - Vec3::new(0.0, 0.0, 0.004), disc, 0.03, palette::TOOL);
+    let pointer = Vec3::new(tool.cos(), tool.sin(), 0.0);
+    scene.cuboid(
+        disc + 0.03 * pointer - Vec3::new(0.0, 0.0, 0.002),
+        Vec3::new(0.03, 0.006, 0.004),
+        Quat::from_rotation_z(tool),
+        palette::TOOL_MARK,
+    );
+    scene.sphere(tip, 0.011, palette::TOOL_MARK);
+    // A flat "shadow" on the floor under the tool as a depth cue.
+    let shadow = Vec3::new(o.x, o.y, FLOOR_Z_M);
+    scene.cylinder(
+        shadow,
+        shadow + Vec3::new(0.0, 0.0, 0.0015),
+        0.05,
+        palette::SHADOW,
+    );
+}
