@@ -4,11 +4,19 @@
 //! (ICRA 2003), completed by `shared/design/h4-model.md`. Equation numbers in the docs are the
 //! paper's. f64 and SI units throughout; angles in radians.
 
+mod dynamics;
 mod kinematics;
 mod linalg;
 mod params;
 mod pose;
 
+pub use dynamics::Energy;
+pub use dynamics::MotionKinematics;
+pub use dynamics::Plant;
+pub use dynamics::PlantError;
+pub use dynamics::PlantOptions;
+pub use dynamics::RodMassModel;
+pub use dynamics::SimplifiedModel;
 pub use kinematics::Branch;
 pub use kinematics::Configuration;
 pub use kinematics::FkError;

@@ -90,8 +90,8 @@ pub(crate) fn condition_number(m: &DMat4) -> f64 {
     }
 }
 
-/// Cholesky test: true when the symmetric matrix is positive definite.
-pub(crate) fn is_positive_definite(m: &DMat4) -> bool {
+/// Lower Cholesky factor L (M = L·Lᵀ) of a symmetric matrix, or None if not positive definite.
+fn cholesky(m: &DMat4) -> Option<[[f64; 4]; 4]> {
     let mut l = [[0.0_f64; 4]; 4];
     for i in 0..4 {
         for j in 0..=i {
@@ -101,7 +101,7 @@ pub(crate) fn is_positive_definite(m: &DMat4) -> bool {
             }
             if i == j {
                 if sum <= 0.0 || !sum.is_finite() {
-                    return false;
+                    return None;
                 }
                 l[i][i] = sum.sqrt();
             } else {
@@ -109,7 +109,34 @@ pub(crate) fn is_positive_definite(m: &DMat4) -> bool {
             }
         }
     }
-    true
+    Some(l)
+}
+
+/// True when the symmetric matrix is positive definite (Cholesky succeeds).
+pub(crate) fn is_positive_definite(m: &DMat4) -> bool {
+    cholesky(m).is_some()
+}
+
+/// Solves M·x = b for a symmetric positive definite M; None if M is not.
+pub(crate) fn solve_spd(m: &DMat4, b: DVec4) -> Option<DVec4> {
+    let l = cholesky(m)?;
+    let mut y = [0.0; 4];
+    for i in 0..4 {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s / l[i][i];
+    }
+    let mut x = [0.0; 4];
+    for i in (0..4).rev() {
+        let mut s = y[i];
+        for k in (i + 1)..4 {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s / l[i][i];
+    }
+    Some(DVec4::from_array(x))
 }
 
 #[cfg(test)]
@@ -131,6 +158,9 @@ mod tests {
             assert!((got - want).abs() < 1e-12, "{e:?}");
         }
         assert!(is_positive_definite(&m));
+        let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
+        let x = solve_spd(&m, b).unwrap();
+        assert!((m * x - b).length() < 1e-14);
         assert!(!is_positive_definite(&(-m)));
     }
 }

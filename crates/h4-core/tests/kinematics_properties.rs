@@ -1,0 +1,81 @@
+//! Property tests of the kinematics over the workspace (seeded).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use common::{random_rates, sample_pose, Rng};
+use h4_core::{FkSettings, Params, PlatePose, Robot};
+
+const SAMPLES: usize = 500;
+
+#[test]
+fn fk_of_ik_is_the_identity() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let mut rng = Rng::new(7);
+    let settings = FkSettings::default();
+    for _ in 0..SAMPLES {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        // Warm start from a nearby guess, as the simulator does.
+        let guess = PlatePose::new(pose.position + glam::DVec3::splat(0.01), pose.alpha_rad - 0.02);
+        for found in [
+            robot.forward_kinematics(theta, &guess, &settings).unwrap(),
+            robot.forward_kinematics_cold(theta, &settings).unwrap(),
+        ] {
+            let err = (found.position - pose.position).length() + (found.alpha_rad - pose.alpha_rad).abs();
+            assert!(err < 1e-10, "pose {pose:?}: FK gave {found:?} (error {err:e})");
+        }
+    }
+}
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let mut rng = Rng::new(11);
+    let settings = FkSettings::default();
+    let h = 1e-6;
+    for _ in 0..SAMPLES {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        let rates = random_rates(&mut rng, 1.0);
+        let j = robot.configuration(theta, &pose).jacobian().unwrap();
+        let plus = robot.forward_kinematics(theta + rates * h, &pose, &settings).unwrap();
+        let minus = robot.forward_kinematics(theta - rates * h, &pose, &settings).unwrap();
+        let fd = (plus.to_vec4() - minus.to_vec4()) / (2.0 * h);
+        let analytic = j * rates;
+        let err = (fd - analytic).abs().max_element();
+        assert!(err < 1e-6 * (1.0 + analytic.abs().max_element()), "J·θ̇ {analytic} vs FD {fd}");
+    }
+}
+
+#[test]
+fn jdot_thetadot_matches_finite_differences() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let mut rng = Rng::new(13);
+    let settings = FkSettings::default();
+    let h = 1e-4;
+    for _ in 0..SAMPLES {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        let rates = random_rates(&mut rng, 3.0);
+        // Along θ(t) = θ + θ̇t (θ̈ = 0), Ẍ(0) = J̇θ̇.
+        let cfg = robot.configuration(theta, &pose);
+        let twist = cfg.twist(rates).unwrap();
+        let analytic = cfg.twist_rate_bias(rates, twist).unwrap();
+        let plus = robot.forward_kinematics(theta + rates * h, &pose, &settings).unwrap();
+        let minus = robot.forward_kinematics(theta - rates * h, &pose, &settings).unwrap();
+        let fd = (plus.to_vec4() - 2.0 * pose.to_vec4() + minus.to_vec4()) / (h * h);
+        let err = (fd - analytic).abs().max_element();
+        assert!(err < 1e-4 * (1.0 + analytic.abs().max_element()), "J̇θ̇ {analytic} vs FD {fd}");
+    }
+}
+
+#[test]
+fn joint_rates_invert_the_twist() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let mut rng = Rng::new(17);
+    for _ in 0..SAMPLES {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        let rates = random_rates(&mut rng, 2.0);
+        let cfg = robot.configuration(theta, &pose);
+        let back = cfg.joint_rates(cfg.twist(rates).unwrap()).unwrap();
+        assert!((back - rates).abs().max_element() < 1e-10);
+    }
+}
