@@ -24,6 +24,9 @@ fi
 
 timings=()
 t_all=$(date +%s)
+# Output of the test steps, to add up their counts into the closing `N passed, N failed` line.
+results_log="$(mktemp)"
+trap 'rm -f "$results_log"' EXIT
 summary() {
   echo
   echo "check.sh: step timings"
@@ -38,12 +41,12 @@ step_cmd() {
     clippy) cargo clippy --workspace --all-targets -- -D warnings ;;
     # lib and bin targets only: the dev-dependencies (egui_kittest) are native-only.
     clippy-wasm) cargo clippy -p h4-core -p h4-sim --target wasm32-unknown-unknown -- -D warnings ;;
-    test) cargo test --workspace ;;
+    test) cargo test --workspace 2>&1 | tee -a "$results_log" ;;
     doc) RUSTDOCFLAGS="${RUSTDOCFLAGS:-} -Dwarnings" cargo doc --workspace --no-deps ;;
     # Release and offline per Trunk.toml; said again here so a Trunk.toml change cannot make
     # CI download a tool.
     web) trunk build --release --offline --skip-version-check ;;
-    e2e) node tests/e2e/app.spec.mjs ;;
+    e2e) node tests/e2e/app.spec.mjs 2>&1 | tee -a "$results_log" ;;
   esac
 }
 
@@ -65,3 +68,10 @@ for s in "${STEPS[@]}"; do
 done
 summary
 echo "check.sh: all steps passed (${STEPS[*]})"
+# cargo test: "test result: ok. 12 passed; 0 failed; 1 ignored; ..." per test binary;
+# e2e: "6 passed, 0 failed, 0 skipped".
+awk '
+  /^test result:/ { for (i = 1; i <= NF; i++) { if ($(i+1) ~ /^passed/) p += $i; if ($(i+1) ~ /^failed/) f += $i; if ($(i+1) ~ /^ignored/) k += $i } }
+  /^[0-9]+ passed, [0-9]+ failed/ { p += $1; f += $3; if ($5 != "") k += $5 }
+  END { if (p + f + k > 0) printf "%d passed, %d failed, %d skipped\n", p, f, k }
+' "$results_log"
