@@ -4,12 +4,20 @@
 //! (ICRA 2003), completed by `shared/design/h4-model.md`. Equation numbers in the docs are the
 //! paper's. f64 and SI units throughout; angles in radians.
 
+mod control;
 mod dynamics;
 mod kinematics;
 mod linalg;
 mod params;
 mod pose;
+mod simulation;
+mod trajectory;
 
+pub use control::servo_torque;
+pub use control::velocity_command;
+pub use control::ControllerInput;
+pub use control::ControllerKind;
+pub use control::ServoOutput;
 pub use dynamics::Energy;
 pub use dynamics::MotionKinematics;
 pub use dynamics::Plant;
@@ -38,5 +46,24 @@ pub use params::Limits;
 pub use params::Params;
 pub use params::ParamsError;
 pub use pose::PlatePose;
+pub use simulation::integrate_step;
+pub use simulation::run_cycle;
+pub use simulation::Integrator;
+pub use simulation::Metrics;
+pub use simulation::PlantState;
+pub use simulation::RunReport;
+pub use simulation::SimConfig;
+pub use simulation::SimError;
+pub use simulation::Simulation;
+pub use simulation::StepFailure;
+pub use simulation::StepRecord;
+pub use trajectory::AdeptCycle;
+pub use trajectory::CartesianSample;
+pub use trajectory::JointReference;
+pub use trajectory::MotionLaw;
+pub use trajectory::PlateTrajectory;
+pub use trajectory::PointToPoint;
+pub use trajectory::ReferenceError;
+pub use trajectory::TrajectoryError;
 
 pub use glam::{DMat4, DVec3, DVec4};

@@ -1,0 +1,456 @@
+//! The incremental simulator a UI drives: plant at a fixed step, controller sampled at ΔT with
+//! zero-order hold, trajectory and settings changeable while it runs.
+
+use glam::DVec4;
+
+use super::integrator::{integrate_step, Integrator, PlantState};
+use super::StepRecord;
+use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
+use crate::dynamics::{Plant, PlantOptions, SimplifiedModel};
+use crate::kinematics::{Robot, WorkingMode};
+use crate::params::{Gains, Params, ParamsError};
+use crate::pose::PlatePose;
+use crate::trajectory::{
+    CartesianSample, JointReference, PlateTrajectory, PointToPoint, ReferenceError,
+};
+
+/// Tracking error beyond which the run is declared unstable (rad).
+const RUNAWAY_ERROR_RAD: f64 = 0.5;
+/// Speed, in multiples of the rated speed, beyond which the run is declared runaway.
+const RUNAWAY_SPEED_FACTOR: f64 = 10.0;
+/// How far past an arm stop (rad) the arm may swing before the run stops.
+const STOP_OVERTRAVEL_RAD: f64 = 0.1;
+/// Points checked along a trajectory before it is accepted.
+const REACH_CHECK_SAMPLES: usize = 400;
+
+/// How the simulation is run; every field can change between steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default))]
+pub struct SimConfig {
+    pub controller: ControllerKind,
+    pub gains: Gains,
+    /// Clip the driver torque at ±max torque.
+    pub saturation: bool,
+    /// Plant integration step (1e-4 s).
+    pub plant_dt_s: f64,
+    pub integrator: Integrator,
+    pub plant: PlantOptions,
+    pub working_mode: WorkingMode,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            controller: ControllerKind::Dynamic,
+            gains: Gains::PAPER,
+            saturation: true,
+            plant_dt_s: 1e-4,
+            integrator: Integrator::Rk4,
+            plant: PlantOptions::default(),
+            working_mode: WorkingMode::ELBOW_OUT,
+        }
+    }
+}
+
+/// Why the simulation cannot start or go on.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error("plant step must be in (0, {max_s}] s and no longer than ΔT, got {value_s} s")]
+    PlantStep { value_s: f64, max_s: f64 },
+    #[error("the trajectory leaves the workspace at t = {t_s:.3} s: {source}")]
+    Unreachable {
+        t_s: f64,
+        #[source]
+        source: ReferenceError,
+    },
+    #[error("the simulation stopped at t = {t_s:.4} s: {reason}")]
+    Diverged { t_s: f64, reason: String },
+}
+
+/// A running simulation of the H4 under one of the paper's controllers.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    robot: Robot,
+    plant: Plant,
+    model: SimplifiedModel,
+    config: SimConfig,
+    trajectory: PlateTrajectory,
+    /// Simulation time at which the trajectory's time 0 falls.
+    trajectory_start_s: f64,
+    state: PlantState,
+    time_s: f64,
+    next_sample_s: f64,
+    command: DVec4,
+    torque_d: DVec4,
+    last: StepRecord,
+    halted: Option<SimError>,
+}
+
+impl Simulation {
+    /// Starts at rest at the trajectory's first point, with no prior torque.
+    pub fn new(
+        params: Params,
+        config: SimConfig,
+        trajectory: PlateTrajectory,
+    ) -> Result<Self, SimError> {
+        let robot = Robot::new(params)?;
+        check_config(&config)?;
+        check_reachable(&robot, &trajectory, config.working_mode)?;
+        let start = robot
+            .joint_reference(&trajectory.sample(0.0), config.working_mode)
+            .map_err(|source| SimError::Unreachable { t_s: 0.0, source })?;
+        let plant = Plant::new(robot.params(), config.plant);
+        let model = SimplifiedModel::new(robot.params());
+        let state = PlantState {
+            theta: start.theta,
+            theta_dot: DVec4::ZERO,
+            pose: start.plate.pose,
+        };
+        let mut sim = Self {
+            robot,
+            plant,
+            model,
+            config,
+            trajectory,
+            trajectory_start_s: 0.0,
+            state,
+            time_s: 0.0,
+            next_sample_s: 0.0,
+            command: DVec4::ZERO,
+            torque_d: DVec4::ZERO,
+            last: rest_record(&state),
+            halted: None,
+        };
+        sim.last = sim.record_at_rest(&start);
+        Ok(sim)
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    pub fn params(&self) -> &Params {
+        self.robot.params()
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    pub fn trajectory(&self) -> &PlateTrajectory {
+        &self.trajectory
+    }
+
+    /// Time since the current trajectory started (s).
+    pub fn trajectory_time_s(&self) -> f64 {
+        self.time_s - self.trajectory_start_s
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// The record of the last step (or of the initial rest state).
+    pub fn last_record(&self) -> &StepRecord {
+        &self.last
+    }
+
+    /// Why the run stopped, if it did.
+    pub fn halted(&self) -> Option<&SimError> {
+        self.halted.as_ref()
+    }
+
+    /// Back to rest at the start of the current trajectory, t = 0, cleared of any halt.
+    pub fn reset(&mut self) -> Result<(), SimError> {
+        let fresh = Self::new(self.robot.params().clone(), self.config, self.trajectory)?;
+        *self = fresh;
+        Ok(())
+    }
+
+    /// Replaces the trajectory; its time 0 is now. Rejected (nothing changes) if any part of it
+    /// is out of reach.
+    pub fn set_trajectory(&mut self, trajectory: PlateTrajectory) -> Result<(), SimError> {
+        check_reachable(&self.robot, &trajectory, self.config.working_mode)?;
+        self.trajectory = trajectory;
+        self.trajectory_start_s = self.time_s;
+        Ok(())
+    }
+
+    /// A point-to-point move from the current desired pose to `target`, speed-limited.
+    pub fn move_to(&mut self, target: PlatePose) -> Result<(), SimError> {
+        let from = self.desired_at(self.time_s).pose;
+        let p2p = PointToPoint::with_speed_limits(from, target, 0.8, 4.0, 0.15).map_err(|e| {
+            SimError::Diverged {
+                t_s: self.time_s,
+                reason: e.to_string(),
+            }
+        })?;
+        self.set_trajectory(PlateTrajectory::Move(p2p))
+    }
+
+    /// Switches controller, gains, saturation or plant step (validated; takes effect at the
+    /// next step). Plant options take effect at once.
+    pub fn set_config(&mut self, config: SimConfig) -> Result<(), SimError> {
+        check_config(&config)?;
+        if config.working_mode != self.config.working_mode {
+            check_reachable(&self.robot, &self.trajectory, config.working_mode)?;
+        }
+        if config.plant != self.config.plant {
+            self.plant = Plant::new(self.robot.params(), config.plant);
+        }
+        if config.gains.sample_period_s != self.config.gains.sample_period_s {
+            self.next_sample_s = self.next_sample_s.min(self.time_s + config.gains.sample_period_s);
+        }
+        self.config = config;
+        Ok(())
+    }
+
+    /// New robot parameters (e.g. payload); the state carries over and the trajectory must stay
+    /// reachable.
+    pub fn set_params(&mut self, params: Params) -> Result<(), SimError> {
+        let robot = Robot::new(params)?;
+        check_reachable(&robot, &self.trajectory, self.config.working_mode)?;
+        self.plant = Plant::new(robot.params(), self.config.plant);
+        self.model = SimplifiedModel::new(robot.params());
+        self.robot = robot;
+        Ok(())
+    }
+
+    fn desired_at(&self, t_s: f64) -> CartesianSample {
+        self.trajectory.sample(t_s - self.trajectory_start_s)
+    }
+
+    fn reference_at(&self, t_s: f64) -> Result<JointReference, SimError> {
+        self.robot
+            .joint_reference(&self.desired_at(t_s), self.config.working_mode)
+            .map_err(|e| SimError::Diverged {
+                t_s,
+                reason: format!("the desired trajectory has no joint reference: {e}"),
+            })
+    }
+
+    /// Samples the controller at the current time and holds its command.
+    fn sample_controller(&mut self) -> Result<(), SimError> {
+        let gains = self.config.gains;
+        let now = self.reference_at(self.time_s)?;
+        let next = self.reference_at(self.time_s + gains.sample_period_s)?;
+        self.torque_d = if self.config.controller == ControllerKind::Dynamic {
+            self.model
+                .torque_for_plate_motion(
+                    &now.configuration,
+                    now.plate.velocity,
+                    now.plate.acceleration,
+                    now.theta_ddot,
+                    DVec4::ZERO,
+                )
+                .map_err(|e| SimError::Diverged {
+                    t_s: self.time_s,
+                    reason: e.to_string(),
+                })?
+        } else {
+            DVec4::ZERO
+        };
+        let input = ControllerInput {
+            theta_d: now.theta,
+            theta_dot_d: now.theta_dot,
+            theta_dot_d_next: next.theta_dot,
+            torque_d: self.torque_d,
+            theta: self.state.theta,
+            theta_dot: self.state.theta_dot,
+        };
+        self.command = velocity_command(self.config.controller, &gains, &input);
+        Ok(())
+    }
+
+    /// One plant step of `plant_dt_s`. After a halt every call returns the halt.
+    pub fn step(&mut self) -> Result<&StepRecord, SimError> {
+        if let Some(h) = &self.halted {
+            return Err(h.clone());
+        }
+        match self.try_step() {
+            Ok(()) => Ok(&self.last),
+            Err(e) => {
+                self.halted = Some(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    /// Steps until `duration_s` more has been simulated, calling `on_step` after each step.
+    /// Returns the number of steps taken.
+    pub fn advance(
+        &mut self,
+        duration_s: f64,
+        mut on_step: impl FnMut(&StepRecord),
+    ) -> Result<usize, SimError> {
+        let end = self.time_s + duration_s.max(0.0);
+        let mut steps = 0;
+        while self.time_s + 0.5 * self.config.plant_dt_s < end {
+            on_step(self.step()?);
+            steps += 1;
+        }
+        Ok(steps)
+    }
+
+    fn try_step(&mut self) -> Result<(), SimError> {
+        let dt = self.config.plant_dt_s;
+        // Sample when the sample instant falls within this step (tolerant to rounding).
+        if self.time_s + 1e-9 * dt >= self.next_sample_s {
+            self.sample_controller()?;
+            while self.next_sample_s <= self.time_s + 1e-9 * dt {
+                self.next_sample_s += self.config.gains.sample_period_s;
+            }
+        }
+        let kv = self.config.gains.kv_nm_per_rad_s;
+        let limit = self
+            .config
+            .saturation
+            .then_some(self.robot.params().limits.max_torque_nm);
+        let command = self.command;
+        let start = servo_torque(kv, command, self.state.theta_dot, limit);
+        let mut saturated = start.saturated;
+        let next = integrate_step(
+            &self.robot,
+            &self.plant,
+            &self.state,
+            dt,
+            self.config.integrator,
+            |_, theta_dot| {
+                let out = servo_torque(kv, command, theta_dot, limit);
+                for (s, o) in saturated.iter_mut().zip(out.saturated) {
+                    *s |= o;
+                }
+                out.torque
+            },
+        )
+        .map_err(|e| SimError::Diverged {
+            t_s: self.time_s + dt,
+            reason: format!("the plant could not be solved ({})", e.0),
+        })?;
+        self.time_s += dt;
+        self.state = next;
+        let desired = self.reference_at(self.time_s)?;
+        let closure = self
+            .robot
+            .configuration(next.theta, &next.pose)
+            .closure_errors_m()
+            .abs()
+            .max_element();
+        self.last = StepRecord {
+            t_s: self.time_s,
+            theta: next.theta,
+            theta_dot: next.theta_dot,
+            theta_d: desired.theta,
+            theta_dot_d: desired.theta_dot,
+            torque: start.torque,
+            torque_d: self.torque_d,
+            command,
+            pose: next.pose,
+            pose_d: desired.plate.pose,
+            saturated,
+            closure_error_m: closure,
+        };
+        self.check_runaway()
+    }
+
+    fn check_runaway(&self) -> Result<(), SimError> {
+        let r = &self.last;
+        let fail = |reason: String| {
+            Err(SimError::Diverged {
+                t_s: r.t_s,
+                reason,
+            })
+        };
+        if !(r.theta.is_finite() && r.theta_dot.is_finite() && r.pose.is_finite()) {
+            return fail("the state is no longer a finite number".into());
+        }
+        let limits = &self.robot.params().limits;
+        for i in 0..4 {
+            let e = r.joint_error()[i];
+            if e.abs() > RUNAWAY_ERROR_RAD {
+                return fail(format!(
+                    "motor {} is {:.0}° off its reference: the loop is unstable (check the gains, ΔT and the torque limit)",
+                    i + 1,
+                    e.abs().to_degrees()
+                ));
+            }
+            let w = r.theta_dot[i].abs();
+            if w > RUNAWAY_SPEED_FACTOR * limits.rated_speed_rad_s {
+                return fail(format!(
+                    "motor {} spins at {w:.0} rad/s, over {RUNAWAY_SPEED_FACTOR}× the rated speed: the loop is unstable",
+                    i + 1
+                ));
+            }
+            let th = r.theta[i];
+            if th < limits.arm_min_rad - STOP_OVERTRAVEL_RAD || th > limits.arm_max_rad + STOP_OVERTRAVEL_RAD {
+                return fail(format!(
+                    "arm {} hit its mechanical stop at {:.1}°",
+                    i + 1,
+                    th.to_degrees()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn record_at_rest(&self, start: &JointReference) -> StepRecord {
+        StepRecord {
+            theta_d: start.theta,
+            pose_d: start.plate.pose,
+            ..rest_record(&self.state)
+        }
+    }
+}
+
+fn rest_record(state: &PlantState) -> StepRecord {
+    StepRecord {
+        t_s: 0.0,
+        theta: state.theta,
+        theta_dot: DVec4::ZERO,
+        theta_d: state.theta,
+        theta_dot_d: DVec4::ZERO,
+        torque: DVec4::ZERO,
+        torque_d: DVec4::ZERO,
+        command: DVec4::ZERO,
+        pose: state.pose,
+        pose_d: state.pose,
+        saturated: [false; 4],
+        closure_error_m: 0.0,
+    }
+}
+
+fn check_config(config: &SimConfig) -> Result<(), SimError> {
+    config.gains.validate()?;
+    let max_s = config.gains.sample_period_s.min(0.01);
+    if !(config.plant_dt_s.is_finite() && config.plant_dt_s > 0.0 && config.plant_dt_s <= max_s) {
+        return Err(SimError::PlantStep {
+            value_s: config.plant_dt_s,
+            max_s,
+        });
+    }
+    Ok(())
+}
+
+/// Checks that the trajectory stays reachable, sampled finely over one pass.
+fn check_reachable(
+    robot: &Robot,
+    trajectory: &PlateTrajectory,
+    mode: WorkingMode,
+) -> Result<(), SimError> {
+    let duration = trajectory.duration_s();
+    let n = if duration > 0.0 { REACH_CHECK_SAMPLES } else { 0 };
+    for k in 0..=n {
+        let t_s = if n == 0 { 0.0 } else { duration * k as f64 / n as f64 };
+        robot
+            .joint_reference(&trajectory.sample(t_s), mode)
+            .map_err(|source| SimError::Unreachable { t_s, source })?;
+    }
+    Ok(())
+}

@@ -1,0 +1,196 @@
+//! The Adept cycle (paper §5.1, h4-model.md): dwell at S, go to E over a rise–traverse–descend
+//! path, dwell at E, come back. Each move is split 0.2 / 0.6 / 0.2 into rest-to-rest segments.
+
+use glam::{DVec3, DVec4};
+
+use super::{CartesianSample, MotionLaw, TrajectoryError};
+use crate::pose::PlatePose;
+
+/// Fraction of a move spent rising (and descending).
+const LIFT_FRACTION: f64 = 0.2;
+
+/// One Adept pick-and-place cycle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AdeptCycle {
+    /// Pick pose S (−0.15, 0, −0.52, 0).
+    pub start: PlatePose,
+    /// Place pose E (0.15, 0, −0.52, 0).
+    pub end: PlatePose,
+    /// Lift height h (0.025 m).
+    pub height_m: f64,
+    /// Dwell at each end (0.02 s).
+    pub dwell_s: f64,
+    /// Law of each segment (quintic).
+    pub law: MotionLaw,
+    /// Corner rounding: the traverse starts this fraction of the move before the rise ends and
+    /// ends as long after the descent begins (0 = sharp corners, at most 0.2).
+    pub corner_overlap: f64,
+    cycle_time_s: f64,
+}
+
+impl AdeptCycle {
+    /// The paper's cycle with a given cycle time Tc (0.84 s and 0.49 s in the paper).
+    pub fn new(cycle_time_s: f64) -> Result<Self, TrajectoryError> {
+        let mut cycle = Self {
+            start: PlatePose::new(DVec3::new(-0.15, 0.0, -0.52), 0.0),
+            end: PlatePose::new(DVec3::new(0.15, 0.0, -0.52), 0.0),
+            height_m: 0.025,
+            dwell_s: 0.02,
+            law: MotionLaw::Quintic,
+            corner_overlap: 0.0,
+            cycle_time_s: 1.0,
+        };
+        cycle.set_cycle_time(cycle_time_s)?;
+        Ok(cycle)
+    }
+
+    pub fn cycle_time_s(&self) -> f64 {
+        self.cycle_time_s
+    }
+
+    /// Changes Tc; it must exceed the two dwells.
+    pub fn set_cycle_time(&mut self, cycle_time_s: f64) -> Result<(), TrajectoryError> {
+        let min_s = 2.0 * self.dwell_s;
+        if !cycle_time_s.is_finite() || cycle_time_s <= min_s {
+            return Err(TrajectoryError::CycleTime {
+                value_s: cycle_time_s,
+                min_s,
+            });
+        }
+        self.cycle_time_s = cycle_time_s;
+        Ok(())
+    }
+
+    /// Checks the shape parameters.
+    pub fn validate(&self) -> Result<(), TrajectoryError> {
+        let checks = [
+            ("height_m", self.height_m, self.height_m.is_finite()),
+            ("dwell_s", self.dwell_s, self.dwell_s >= 0.0 && self.dwell_s.is_finite()),
+            (
+                "corner_overlap",
+                self.corner_overlap,
+                (0.0..=LIFT_FRACTION).contains(&self.corner_overlap),
+            ),
+        ];
+        for (field, value, ok) in checks {
+            if !ok {
+                return Err(TrajectoryError::Invalid { field, value });
+            }
+        }
+        if !self.start.is_finite() || !self.end.is_finite() {
+            return Err(TrajectoryError::Invalid {
+                field: "start/end pose",
+                value: f64::NAN,
+            });
+        }
+        self.clone().set_cycle_time(self.cycle_time_s)
+    }
+
+    /// Duration of one move (S→E or E→S): (Tc − 2·dwell)/2.
+    pub fn move_time_s(&self) -> f64 {
+        0.5 * (self.cycle_time_s - 2.0 * self.dwell_s)
+    }
+
+    /// X, Ẋ, Ẍ at t ∈ [0, Tc).
+    pub fn sample(&self, t_s: f64) -> CartesianSample {
+        let tm = self.move_time_s();
+        let d = self.dwell_s;
+        if t_s < d {
+            CartesianSample::at_rest(self.start)
+        } else if t_s < d + tm {
+            self.sample_move(self.start, self.end, t_s - d)
+        } else if t_s < 2.0 * d + tm {
+            CartesianSample::at_rest(self.end)
+        } else if t_s < 2.0 * (d + tm) {
+            self.sample_move(self.end, self.start, t_s - 2.0 * d - tm)
+        } else {
+            CartesianSample::at_rest(self.start)
+        }
+    }
+
+    /// One move from `a` to `b`, t from its start.
+    fn sample_move(&self, a: PlatePose, b: PlatePose, t_s: f64) -> CartesianSample {
+        let tm = self.move_time_s();
+        let u = t_s / tm;
+        let lift_t = LIFT_FRACTION * tm;
+        // Rise over [0, 0.2], descend over [0.8, 1], in units of the move.
+        let (rise, rise_v, rise_a) = segment(&self.law, u, 0.0, LIFT_FRACTION, lift_t);
+        let (fall, fall_v, fall_a) = segment(&self.law, u, 1.0 - LIFT_FRACTION, 1.0, lift_t);
+        let z = self.height_m * (rise - fall);
+        let zv = self.height_m * (rise_v - fall_v);
+        let za = self.height_m * (rise_a - fall_a);
+        // Traverse over [0.2 − overlap, 0.8 + overlap].
+        let (lo, hi) = (LIFT_FRACTION - self.corner_overlap, 1.0 - LIFT_FRACTION + self.corner_overlap);
+        let (s, sv, sa) = segment(&self.law, u, lo, hi, (hi - lo) * tm);
+        let delta = b.to_vec4() - a.to_vec4();
+        let up = DVec4::new(0.0, 0.0, 1.0, 0.0);
+        CartesianSample {
+            pose: PlatePose::from_vec4(a.to_vec4() + delta * s + up * z),
+            velocity: delta * sv + up * zv,
+            acceleration: delta * sa + up * za,
+        }
+    }
+}
+
+/// A rest-to-rest segment over [u0, u1] of a move (u in units of the move), lasting
+/// `duration_s`: (s, ds/dt, d²s/dt²).
+fn segment(law: &MotionLaw, u: f64, u0: f64, u1: f64, duration_s: f64) -> (f64, f64, f64) {
+    if u <= u0 {
+        return (0.0, 0.0, 0.0);
+    }
+    if u >= u1 {
+        return (1.0, 0.0, 0.0);
+    }
+    let (s, v, a) = law.eval((u - u0) / (u1 - u0));
+    (s, v / duration_s, a / (duration_s * duration_s))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cycle_passes_through_the_paper_points() {
+        let c = AdeptCycle::new(0.84).unwrap();
+        assert!((c.move_time_s() - 0.40).abs() < 1e-15);
+        let s = c.sample(0.01);
+        assert_eq!(s.pose.position, DVec3::new(-0.15, 0.0, -0.52));
+        // Top of the rise: 0.02 + 0.2·0.4 s.
+        let top = c.sample(0.02 + 0.08);
+        assert!((top.pose.position.z - (-0.495)).abs() < 1e-12);
+        assert!((top.pose.position.x + 0.15).abs() < 1e-12);
+        // Mid traverse at 0.02 + 0.2 s: centre, at full height, fastest.
+        let mid = c.sample(0.22);
+        assert!(mid.pose.position.x.abs() < 1e-12);
+        assert!((mid.velocity.x - 1.875 * 0.30 / 0.24).abs() < 1e-9);
+        let e = c.sample(0.43);
+        assert!((e.pose.position.x - 0.15).abs() < 1e-12 && e.velocity.length() == 0.0);
+    }
+
+    #[test]
+    fn velocity_and_acceleration_are_the_derivatives_of_the_path() {
+        for overlap in [0.0, 0.1] {
+            let mut c = AdeptCycle::new(0.49).unwrap();
+            c.corner_overlap = overlap;
+            let h = 1e-6;
+            for i in 1..400 {
+                let t = i as f64 * 0.49 / 400.0 + 1e-4;
+                let p = |t| c.sample(t).pose.to_vec4();
+                let v = |t| c.sample(t).velocity;
+                let fd_v = (p(t + h) - p(t - h)) / (2.0 * h);
+                let fd_a = (v(t + h) - v(t - h)) / (2.0 * h);
+                let s = c.sample(t);
+                assert!((fd_v - s.velocity).abs().max_element() < 1e-6, "v at {t}");
+                assert!((fd_a - s.acceleration).abs().max_element() < 1e-3 * (1.0 + s.acceleration.abs().max_element()), "a at {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn too_short_a_cycle_is_rejected() {
+        for bad in [0.0, -1.0, 0.04, f64::NAN] {
+            assert!(matches!(AdeptCycle::new(bad), Err(TrajectoryError::CycleTime { .. })));
+        }
+    }
+}

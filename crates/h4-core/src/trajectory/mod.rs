@@ -1,0 +1,79 @@
+//! Plate trajectories: the Adept cycle, point-to-point moves, and their joint-space references.
+
+mod adept;
+mod joint_reference;
+mod law;
+mod point_to_point;
+
+pub use adept::AdeptCycle;
+pub use joint_reference::{JointReference, ReferenceError};
+pub use law::MotionLaw;
+pub use point_to_point::PointToPoint;
+
+use glam::DVec4;
+
+use crate::pose::PlatePose;
+
+/// Desired plate motion at one instant: X, Ẋ, Ẍ (4-vectors x, y, z, α).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CartesianSample {
+    pub pose: PlatePose,
+    pub velocity: DVec4,
+    pub acceleration: DVec4,
+}
+
+impl CartesianSample {
+    /// At rest at a pose.
+    pub fn at_rest(pose: PlatePose) -> Self {
+        Self {
+            pose,
+            velocity: DVec4::ZERO,
+            acceleration: DVec4::ZERO,
+        }
+    }
+}
+
+/// A trajectory parameter that cannot be used.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum TrajectoryError {
+    #[error("cycle time must be longer than the two dwells ({min_s} s), got {value_s} s")]
+    CycleTime { value_s: f64, min_s: f64 },
+    #[error("{field} must be finite and in range, got {value}")]
+    Invalid { field: &'static str, value: f64 },
+}
+
+/// What the plate is asked to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlateTrajectory {
+    /// Stay at a pose.
+    Hold(PlatePose),
+    /// The Adept cycle, repeated when the time runs past one cycle.
+    Adept(AdeptCycle),
+    /// A rest-to-rest move, then hold at its end.
+    Move(PointToPoint),
+}
+
+impl PlateTrajectory {
+    /// Length of one pass (a cycle, a move; zero for a hold).
+    pub fn duration_s(&self) -> f64 {
+        match self {
+            Self::Hold(_) => 0.0,
+            Self::Adept(a) => a.cycle_time_s(),
+            Self::Move(m) => m.duration_s(),
+        }
+    }
+
+    /// Desired X, Ẋ, Ẍ at time t. The Adept cycle repeats; a move holds its end pose.
+    pub fn sample(&self, t_s: f64) -> CartesianSample {
+        match self {
+            Self::Hold(p) => CartesianSample::at_rest(*p),
+            Self::Adept(a) => a.sample(t_s.rem_euclid(a.cycle_time_s())),
+            Self::Move(m) => m.sample(t_s),
+        }
+    }
+
+    /// Start pose (t = 0).
+    pub fn start(&self) -> PlatePose {
+        self.sample(0.0).pose
+    }
+}
