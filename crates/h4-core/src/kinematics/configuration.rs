@@ -10,13 +10,18 @@ use crate::pose::PlatePose;
 const PARALLEL_SINGULAR_RATIO: f64 = 1e-9;
 /// Below this |B_ii|/(L·M), leg i is treated as serially singular.
 const SERIAL_SINGULAR_RATIO: f64 = 1e-9;
+/// A desired pose must keep the Hadamard ratio of A above this (cond(A) ≲ 2000 at the centre;
+/// 24 at home, 2500 at α = 90°).
+const NEAR_PARALLEL_RATIO: f64 = 1e-3;
+/// A desired pose must keep every serial margin |B_ii|/(|∂B_i/∂θ_i|·|s_i|) above this.
+const NEAR_SERIAL_MARGIN: f64 = 0.02;
 
 /// Why the velocity model cannot be inverted at a configuration.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum SingularityError {
-    #[error("parallel singularity: A is singular (|det A| ratio {ratio:.1e})")]
+    #[error("too close to the parallel singularity (|det A| ratio {ratio:.1e}; it lies near α = ±90°)")]
     Parallel { ratio: f64 },
-    #[error("serial singularity on leg {leg}: arm and rod are aligned")]
+    #[error("too close to a serial singularity on leg {leg}: arm and rod are aligned (workspace boundary)")]
     Serial { leg: usize },
 }
 
@@ -112,6 +117,20 @@ impl Configuration {
     pub fn check_serial(&self) -> Result<(), SingularityError> {
         let scale = self.arm_length_m * self.rod_length_m;
         match (0..4).find(|&i| self.b[i].abs() < SERIAL_SINGULAR_RATIO * scale) {
+            Some(i) => Err(SingularityError::Serial { leg: i + 1 }),
+            None => Ok(()),
+        }
+    }
+
+    /// Refuses configurations too close to a singularity to be a sensible target: the motor
+    /// speeds and torques needed there grow without bound.
+    pub fn check_well_conditioned(&self) -> Result<(), SingularityError> {
+        let ratio = linalg::hadamard_ratio(&self.a);
+        if ratio < NEAR_PARALLEL_RATIO {
+            return Err(SingularityError::Parallel { ratio });
+        }
+        let margins = self.singularity_measures().serial_margin;
+        match (0..4).find(|&i| margins[i] < NEAR_SERIAL_MARGIN) {
             Some(i) => Err(SingularityError::Serial { leg: i + 1 }),
             None => Ok(()),
         }

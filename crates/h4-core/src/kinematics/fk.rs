@@ -4,7 +4,7 @@
 
 use glam::DVec4;
 
-use super::{Robot, WorkingMode};
+use super::{Configuration, Robot, WorkingMode};
 use crate::pose::PlatePose;
 
 /// Newton–Raphson settings.
@@ -48,6 +48,18 @@ impl Robot {
         guess: &PlatePose,
         settings: &FkSettings,
     ) -> Result<PlatePose, FkError> {
+        self.forward_configuration(theta, guess, settings)
+            .map(|c| c.pose)
+    }
+
+    /// Forward kinematics returning the whole converged [`Configuration`] (A, B and positions),
+    /// so callers need not rebuild it.
+    pub fn forward_configuration(
+        &self,
+        theta: DVec4,
+        guess: &PlatePose,
+        settings: &FkSettings,
+    ) -> Result<Configuration, FkError> {
         if !theta.is_finite() || !guess.is_finite() {
             return Err(FkError::NonFinite);
         }
@@ -63,7 +75,7 @@ impl Robot {
                 break;
             }
             if residual < settings.tolerance_m {
-                return Ok(PlatePose::from_vec4(x));
+                return Ok(cfg);
             }
             if iteration == settings.max_iterations {
                 break;

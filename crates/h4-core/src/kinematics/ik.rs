@@ -1,6 +1,6 @@
 //! Inverse kinematics, paper eq. (2), with a working mode per leg.
 
-use glam::DVec4;
+use glam::{DVec3, DVec4};
 
 use super::Robot;
 use crate::pose::PlatePose;
@@ -77,8 +77,12 @@ impl Robot {
         if !pose.is_finite() {
             return Err(IkError::NonFinite);
         }
-        let c = self.attachments(pose)[leg];
-        let p = self.in_motor_frame(leg, c);
+        self.leg_angle_to(leg, self.attachments(pose)[leg], branch)
+    }
+
+    /// Eq. (2) for leg `leg` reaching the attachment point C_i (in Σb).
+    fn leg_angle_to(&self, leg: usize, attachment: DVec3, branch: Branch) -> Result<f64, IkError> {
+        let p = self.in_motor_frame(leg, attachment);
         let (lambda, rho, mu) = (p.x, p.y, p.z);
         let g = &self.params().geometry;
         let (l, m) = (g.arm_length_m, g.rod_length_m);
@@ -112,10 +116,14 @@ impl Robot {
 
     /// Motor angles for a pose in a working mode, eq. (2), checked against the arm stops.
     pub fn inverse_kinematics(&self, pose: &PlatePose, mode: WorkingMode) -> Result<DVec4, IkError> {
+        if !pose.is_finite() {
+            return Err(IkError::NonFinite);
+        }
         let mut theta = [0.0; 4];
         let limits = &self.params().limits;
+        let attachments = self.attachments(pose);
         for (leg, angle) in theta.iter_mut().enumerate() {
-            let a = self.leg_angle(leg, pose, mode.0[leg])?;
+            let a = self.leg_angle_to(leg, attachments[leg], mode.0[leg])?;
             if a < limits.arm_min_rad || a > limits.arm_max_rad {
                 return Err(IkError::OutOfRange {
                     leg: leg + 1,
@@ -145,7 +153,6 @@ pub(crate) fn wrap_angle(a: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::params::Params;
-    use glam::DVec3;
 
     #[test]
     fn home_pose_gives_36_3_degrees_on_every_leg() {

@@ -25,15 +25,13 @@ impl SingularityMeasures {
 impl Configuration {
     /// Serial margins, det A and cond(A).
     pub fn singularity_measures(&self) -> SingularityMeasures {
-        let g_scale = self.elbow_tangents[0].length() * self.rods[0].length();
-        let scale = if g_scale > 0.0 { g_scale } else { 1.0 };
         SingularityMeasures {
             serial_margin: std::array::from_fn(|i| {
                 let s = self.elbow_tangents[i].length() * self.rods[i].length();
                 if s > 0.0 {
                     self.b[i].abs() / s
                 } else {
-                    self.b[i].abs() / scale
+                    0.0
                 }
             }),
             det_a: self.a.determinant(),

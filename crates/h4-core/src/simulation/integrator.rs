@@ -3,7 +3,7 @@
 use glam::DVec4;
 
 use crate::dynamics::{MotionKinematics, Plant};
-use crate::kinematics::{FkSettings, Robot};
+use crate::kinematics::{Configuration, FkSettings, Robot};
 use crate::pose::PlatePose;
 
 /// Plant state: motor angles and speeds, and the plate pose they close on.
@@ -30,20 +30,27 @@ pub enum Integrator {
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepFailure(pub String);
 
-/// θ̈ and the plate twist at a state; `torque` gives τ from (θ, θ̇).
-fn acceleration(
+fn solve_fk(
     robot: &Robot,
-    plant: &Plant,
     theta: DVec4,
-    theta_dot: DVec4,
     guess: &PlatePose,
-    torque: &mut impl FnMut(DVec4, DVec4) -> DVec4,
     fk: &FkSettings,
+) -> Result<Configuration, StepFailure> {
+    robot
+        .forward_configuration(theta, guess, fk)
+        .map_err(|e| StepFailure(e.to_string()))
+}
+
+/// θ̈, the pose and the plate twist at a closed configuration; `torque` gives τ from (θ, θ̇).
+fn acceleration(
+    plant: &Plant,
+    configuration: Configuration,
+    theta_dot: DVec4,
+    torque: &mut impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<(DVec4, PlatePose, DVec4), StepFailure> {
-    let pose = robot
-        .forward_kinematics(theta, guess, fk)
-        .map_err(|e| StepFailure(e.to_string()))?;
-    let motion = MotionKinematics::new(robot.configuration(theta, &pose), theta_dot)
+    let theta = configuration.theta;
+    let pose = configuration.pose;
+    let motion = MotionKinematics::new(configuration, theta_dot)
         .map_err(|e| StepFailure(e.to_string()))?;
     let tau = torque(theta, theta_dot);
     let acc = plant
@@ -59,12 +66,27 @@ pub fn integrate_step(
     state: &PlantState,
     dt_s: f64,
     integrator: Integrator,
-    mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
+    torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<PlantState, StepFailure> {
+    let start = solve_fk(robot, state.theta, &state.pose, &FkSettings::default())?;
+    integrate_from(robot, plant, state, start, dt_s, integrator, torque).map(|(s, _)| s)
+}
+
+/// [`integrate_step`] from an already closed configuration of `state`; also returns the closed
+/// configuration at the end of the step, to start the next one.
+pub(crate) fn integrate_from(
+    robot: &Robot,
+    plant: &Plant,
+    state: &PlantState,
+    start: Configuration,
+    dt_s: f64,
+    integrator: Integrator,
+    mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
+) -> Result<(PlantState, Configuration), StepFailure> {
     let fk = FkSettings::default();
     let predict = |pose: &PlatePose, twist: DVec4, h: f64| PlatePose::from_vec4(pose.to_vec4() + twist * h);
     let (q0, w0) = (state.theta, state.theta_dot);
-    let (a1, p1, x1) = acceleration(robot, plant, q0, w0, &state.pose, &mut torque, &fk)?;
+    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
     let (theta, theta_dot, guess) = match integrator {
         Integrator::SemiImplicitEuler => {
             let w = w0 + a1 * dt_s;
@@ -72,26 +94,25 @@ pub fn integrate_step(
         }
         Integrator::Rk4 => {
             let h2 = 0.5 * dt_s;
-            let (a2, p2, x2) =
-                acceleration(robot, plant, q0 + w0 * h2, w0 + a1 * h2, &predict(&p1, x1, h2), &mut torque, &fk)?;
+            let c2 = solve_fk(robot, q0 + w0 * h2, &predict(&p1, x1, h2), &fk)?;
+            let (a2, p2, x2) = acceleration(plant, c2, w0 + a1 * h2, &mut torque)?;
             let w2 = w0 + a1 * h2;
-            let (a3, p3, _) =
-                acceleration(robot, plant, q0 + w2 * h2, w0 + a2 * h2, &p2, &mut torque, &fk)?;
+            let c3 = solve_fk(robot, q0 + w2 * h2, &p2, &fk)?;
+            let (a3, p3, _) = acceleration(plant, c3, w0 + a2 * h2, &mut torque)?;
             let w3 = w0 + a2 * h2;
-            let (a4, _, _) =
-                acceleration(robot, plant, q0 + w3 * dt_s, w0 + a3 * dt_s, &predict(&p3, x2, h2), &mut torque, &fk)?;
+            let c4 = solve_fk(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &fk)?;
+            let (a4, _, _) = acceleration(plant, c4, w0 + a3 * dt_s, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
             let theta = q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0);
             let theta_dot = w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0);
             (theta, theta_dot, predict(&p1, x1, dt_s))
         }
     };
-    let pose = robot
-        .forward_kinematics(theta, &guess, &fk)
-        .map_err(|e| StepFailure(e.to_string()))?;
-    Ok(PlantState {
+    let end = solve_fk(robot, theta, &guess, &fk)?;
+    let next = PlantState {
         theta,
         theta_dot,
-        pose,
-    })
+        pose: end.pose,
+    };
+    Ok((next, end))
 }

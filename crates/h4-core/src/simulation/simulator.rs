@@ -3,11 +3,11 @@
 
 use glam::DVec4;
 
-use super::integrator::{integrate_step, Integrator, PlantState};
+use super::integrator::{integrate_from, Integrator, PlantState};
 use super::StepRecord;
 use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
 use crate::dynamics::{Plant, PlantOptions, SimplifiedModel};
-use crate::kinematics::{Robot, WorkingMode};
+use crate::kinematics::{Configuration, Robot, WorkingMode};
 use crate::params::{Gains, Params, ParamsError};
 use crate::pose::PlatePose;
 use crate::trajectory::{
@@ -66,6 +66,8 @@ pub enum SimError {
         #[source]
         source: ReferenceError,
     },
+    #[error("the target is out of reach: {0}")]
+    TargetUnreachable(ReferenceError),
     #[error("the simulation stopped at t = {t_s:.4} s: {reason}")]
     Diverged { t_s: f64, reason: String },
 }
@@ -81,6 +83,8 @@ pub struct Simulation {
     /// Simulation time at which the trajectory's time 0 falls.
     trajectory_start_s: f64,
     state: PlantState,
+    /// The closed configuration of `state`.
+    configuration: Configuration,
     time_s: f64,
     next_sample_s: f64,
     command: DVec4,
@@ -117,6 +121,7 @@ impl Simulation {
             trajectory,
             trajectory_start_s: 0.0,
             state,
+            configuration: start.configuration,
             time_s: 0.0,
             next_sample_s: 0.0,
             command: DVec4::ZERO,
@@ -185,6 +190,9 @@ impl Simulation {
 
     /// A point-to-point move from the current desired pose to `target`, speed-limited.
     pub fn move_to(&mut self, target: PlatePose) -> Result<(), SimError> {
+        self.robot
+            .joint_reference(&CartesianSample::at_rest(target), self.config.working_mode)
+            .map_err(SimError::TargetUnreachable)?;
         let from = self.desired_at(self.time_s).pose;
         let p2p = PointToPoint::with_speed_limits(from, target, 0.8, 4.0, 0.15).map_err(|e| {
             SimError::Diverged {
@@ -212,9 +220,13 @@ impl Simulation {
         Ok(())
     }
 
-    /// New robot parameters (e.g. payload); the state carries over and the trajectory must stay
-    /// reachable.
+    /// New robot parameters. Masses, limits and friction (e.g. the payload) change in flight;
+    /// new geometry restarts the run at rest. The trajectory must stay reachable.
     pub fn set_params(&mut self, params: Params) -> Result<(), SimError> {
+        if params.geometry != self.robot.params().geometry {
+            *self = Self::new(params, self.config, self.trajectory)?;
+            return Ok(());
+        }
         let robot = Robot::new(params)?;
         check_reachable(&robot, &self.trajectory, self.config.working_mode)?;
         self.plant = Plant::new(robot.params(), self.config.plant);
@@ -316,10 +328,11 @@ impl Simulation {
         let command = self.command;
         let start = servo_torque(kv, command, self.state.theta_dot, limit);
         let mut saturated = start.saturated;
-        let next = integrate_step(
+        let (next, configuration) = integrate_from(
             &self.robot,
             &self.plant,
             &self.state,
+            self.configuration,
             dt,
             self.config.integrator,
             |_, theta_dot| {
@@ -336,13 +349,9 @@ impl Simulation {
         })?;
         self.time_s += dt;
         self.state = next;
+        self.configuration = configuration;
         let desired = self.reference_at(self.time_s)?;
-        let closure = self
-            .robot
-            .configuration(next.theta, &next.pose)
-            .closure_errors_m()
-            .abs()
-            .max_element();
+        let closure = configuration.closure_errors_m().abs().max_element();
         self.last = StepRecord {
             t_s: self.time_s,
             theta: next.theta,

@@ -33,7 +33,7 @@ impl Robot {
     ) -> Result<JointReference, ReferenceError> {
         let theta = self.inverse_kinematics(&plate.pose, mode)?;
         let configuration = self.configuration(theta, &plate.pose);
-        configuration.a_inverse()?;
+        configuration.check_well_conditioned()?;
         let theta_dot = configuration.joint_rates(plate.velocity)?;
         let theta_ddot =
             configuration.joint_accelerations(theta_dot, plate.velocity, plate.acceleration)?;

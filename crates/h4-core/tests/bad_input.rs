@@ -1,0 +1,159 @@
+//! Bad input is a typed error, never a panic or a NaN.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use h4_core::{
+    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, IkError, Params, ParamsError,
+    PlateTrajectory, PlatePose, ReferenceError, Robot, SimConfig, SimError, Simulation,
+    SingularityError, TrajectoryError, WorkingMode,
+};
+
+fn adept_sim() -> Simulation {
+    Simulation::new(
+        Params::default(),
+        SimConfig::default(),
+        PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn unreachable_target_is_refused_and_the_run_goes_on() {
+    let mut sim = adept_sim();
+    sim.advance(0.05, |_| {}).unwrap();
+    let before = *sim.trajectory();
+    let err = sim
+        .move_to(PlatePose::new(DVec3::new(0.0, 0.0, -1.5), 0.0))
+        .unwrap_err();
+    match err {
+        SimError::TargetUnreachable(ReferenceError::Ik(IkError::Unreachable { leg, excess_m, .. })) => {
+            assert!((1..=4).contains(&leg));
+            assert!(excess_m > 0.0);
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    assert_eq!(*sim.trajectory(), before);
+    sim.advance(0.05, |_| {}).unwrap();
+    assert!(sim.halted().is_none());
+}
+
+#[test]
+fn non_finite_and_negative_parameters_are_rejected() {
+    let mut p = Params::default();
+    p.geometry.rod_length_m = f64::NAN;
+    assert!(matches!(Robot::new(p), Err(ParamsError::NotFinite { field: "geometry.rod_length_m", .. })));
+    let mut p = Params::default();
+    p.inertia.arm_mass_kg = -0.1;
+    assert!(matches!(p.validate(), Err(ParamsError::Negative { field: "inertia.arm_mass_kg", .. })));
+    let mut p = Params::default();
+    p.limits.arm_min_rad = 1.0;
+    p.limits.arm_max_rad = 0.5;
+    assert!(matches!(p.validate(), Err(ParamsError::ArmRange { .. })));
+    let e = Params::from_json("{ not json").unwrap_err();
+    assert!(matches!(e, ParamsError::Json(_)));
+}
+
+#[test]
+fn zero_or_negative_cycle_time_is_rejected() {
+    for t in [0.0, -0.84, 0.03, f64::INFINITY] {
+        assert!(matches!(AdeptCycle::new(t), Err(TrajectoryError::CycleTime { .. })), "{t}");
+    }
+}
+
+#[test]
+fn invalid_gains_are_rejected_before_running() {
+    let mut sim = adept_sim();
+    let mut config = *sim.config();
+    config.gains = Gains {
+        kv_nm_per_rad_s: 0.0,
+        ..Gains::PAPER
+    };
+    assert!(matches!(sim.set_config(config), Err(SimError::Params(ParamsError::NotPositive { .. }))));
+    config.gains = Gains {
+        kp_per_s: f64::NAN,
+        ..Gains::PAPER
+    };
+    assert!(sim.set_config(config).is_err());
+    config.gains = Gains::PAPER;
+    config.plant_dt_s = 0.0;
+    assert!(matches!(sim.set_config(config), Err(SimError::PlantStep { .. })));
+    assert_eq!(sim.config().gains, Gains::PAPER);
+}
+
+#[test]
+fn unstable_gains_stop_the_run_with_a_reason() {
+    // Kp·ΔT = 3 makes the sampled position loop unstable.
+    let config = SimConfig {
+        controller: ControllerKind::Pd,
+        gains: Gains {
+            kp_per_s: 3000.0,
+            kd: 0.0,
+            ..Gains::PAPER
+        },
+        saturation: false,
+        ..SimConfig::default()
+    };
+    let err = run_cycle(Params::default(), config, AdeptCycle::new(0.84).unwrap(), 10).unwrap_err();
+    match err {
+        SimError::Diverged { t_s, reason } => {
+            assert!(t_s > 0.0 && t_s < 0.84, "{t_s}");
+            assert!(reason.contains("unstable") || reason.contains("stop"), "{reason}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}
+
+#[test]
+fn a_halted_simulation_keeps_reporting_its_halt() {
+    let mut sim = Simulation::new(
+        Params::default(),
+        SimConfig {
+            controller: ControllerKind::Pd,
+            gains: Gains {
+                kp_per_s: 5000.0,
+                kd: 0.0,
+                ..Gains::PAPER
+            },
+            saturation: false,
+            ..SimConfig::default()
+        },
+        PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
+    )
+    .unwrap();
+    let err = sim.advance(0.84, |r| assert!(r.theta.is_finite())).unwrap_err();
+    assert_eq!(sim.halted(), Some(&err));
+    assert_eq!(sim.step().unwrap_err(), err);
+    assert!(sim.last_record().theta.is_finite());
+    sim.reset().unwrap();
+    assert!(sim.halted().is_none());
+}
+
+#[test]
+fn singular_pose_is_reported() {
+    let robot = Robot::new(Params::default()).unwrap();
+    // α = 90° at the centre: A is singular (parallel singularity), though IK has a solution.
+    let pose = PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 90.5_f64.to_radians());
+    let plate = h4_core::CartesianSample::at_rest(pose);
+    assert!(matches!(
+        robot.joint_reference(&plate, WorkingMode::ELBOW_OUT),
+        Err(ReferenceError::Singular(SingularityError::Parallel { .. }))
+    ));
+    let theta = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT).unwrap();
+    let cond = robot.configuration(theta, &pose).singularity_measures().cond_a;
+    assert!(cond > 1e4, "cond(A) at 90.5° = {cond}");
+    // A move to it is refused before it starts.
+    let mut sim = adept_sim();
+    assert!(matches!(sim.move_to(pose), Err(SimError::TargetUnreachable(ReferenceError::Singular(_)))));
+    // So is the deepest pose IK still solves, where arm and rod nearly line up.
+    let mut z = -0.70;
+    let edge = loop {
+        let next = PlatePose::new(DVec3::new(0.0, 0.0, z - 1e-5), 0.0);
+        if robot.inverse_kinematics(&next, WorkingMode::ELBOW_OUT).is_err() {
+            break PlatePose::new(DVec3::new(0.0, 0.0, z), 0.0);
+        }
+        z -= 1e-5;
+    };
+    assert!(matches!(
+        sim.move_to(edge),
+        Err(SimError::TargetUnreachable(ReferenceError::Singular(SingularityError::Serial { .. })))
+    ));
+}
