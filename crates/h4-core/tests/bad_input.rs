@@ -143,17 +143,29 @@ fn singular_pose_is_reported() {
     // A move to it is refused before it starts.
     let mut sim = adept_sim();
     assert!(matches!(sim.move_to(pose), Err(SimError::TargetUnreachable(ReferenceError::Singular(_)))));
-    // So is the deepest pose IK still solves, where arm and rod nearly line up.
+    // With the stops opened, the deepest pose IK still solves has arm and rod nearly aligned:
+    // a serial singularity, refused as a target.
+    let mut params = Params::default();
+    params.limits.arm_max_rad = 2.5;
+    let robot = Robot::new(params.clone()).unwrap();
+    let at = |z: f64| PlatePose::new(DVec3::new(0.0, 0.0, z), 0.0);
     let mut z = -0.70;
-    let edge = loop {
-        let next = PlatePose::new(DVec3::new(0.0, 0.0, z - 1e-5), 0.0);
-        if robot.inverse_kinematics(&next, WorkingMode::ELBOW_OUT).is_err() {
-            break PlatePose::new(DVec3::new(0.0, 0.0, z), 0.0);
-        }
-        z -= 1e-5;
-    };
-    assert!(matches!(
-        sim.move_to(edge),
-        Err(SimError::TargetUnreachable(ReferenceError::Singular(SingularityError::Serial { .. })))
-    ));
+    while robot.inverse_kinematics(&at(z - 1e-6), WorkingMode::ELBOW_OUT).is_ok() {
+        z -= 1e-6;
+    }
+    let edge = at(z);
+    let mut sim = Simulation::new(
+        params,
+        SimConfig::default(),
+        PlateTrajectory::Hold(PlatePose::default()),
+    )
+    .unwrap();
+    let refused = sim.move_to(edge);
+    assert!(
+        matches!(
+            refused,
+            Err(SimError::TargetUnreachable(ReferenceError::Singular(SingularityError::Serial { .. })))
+        ),
+        "{edge:?}: {refused:?}"
+    );
 }
