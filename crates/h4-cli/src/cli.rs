@@ -1,0 +1,103 @@
+//! Command-line arguments.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+#[derive(Debug, Parser)]
+#[command(name = "h4", version, about = "Simulator of the H4 parallel robot (Choi et al., ICRA 2003)")]
+pub struct Cli {
+    /// Load robot parameters from this JSON file (see `h4 params`).
+    #[arg(long, global = true, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the parameters (defaults, or --params) as JSON.
+    Params,
+    /// Inverse kinematics: motor angles for a plate pose (metres, degrees).
+    Ik {
+        #[arg(allow_negative_numbers = true)]
+        x_m: f64,
+        #[arg(allow_negative_numbers = true)]
+        y_m: f64,
+        #[arg(allow_negative_numbers = true)]
+        z_m: f64,
+        #[arg(allow_negative_numbers = true)]
+        alpha_deg: f64,
+        /// Working mode 0..15: bit i set means leg i+1 elbow-in.
+        #[arg(long, default_value_t = 0)]
+        mode: u8,
+    },
+    /// Forward kinematics: plate pose for four motor angles (degrees).
+    Fk {
+        #[arg(allow_negative_numbers = true)]
+        t1_deg: f64,
+        #[arg(allow_negative_numbers = true)]
+        t2_deg: f64,
+        #[arg(allow_negative_numbers = true)]
+        t3_deg: f64,
+        #[arg(allow_negative_numbers = true)]
+        t4_deg: f64,
+    },
+    /// Run one Adept cycle and report tracking metrics.
+    Run(RunArgs),
+    /// Run the paper's four scenarios and write Figs. 9–13 as PNG and a metrics table.
+    Paper {
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ControllerArg {
+    Pd,
+    PdFf,
+    Dynamic,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum OnOff {
+    On,
+    Off,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[arg(long, value_enum, default_value = "dynamic")]
+    pub controller: ControllerArg,
+    /// Cycle time Tc (s).
+    #[arg(long, default_value_t = 0.84)]
+    pub cycle_time: f64,
+    /// Clip the driver torque at the motor limit (14 N·m).
+    #[arg(long, value_enum, default_value = "off")]
+    pub saturation: OnOff,
+    /// Position gain Kp (1/s); default from the parameters (paper: 100).
+    #[arg(long)]
+    pub kp: Option<f64>,
+    /// Velocity gain Kd (paper: 2.5).
+    #[arg(long)]
+    pub kd: Option<f64>,
+    /// Driver gain Kv (N·m per rad/s; paper: 11).
+    #[arg(long)]
+    pub kv: Option<f64>,
+    /// Controller sample period ΔT (s; default 0.001).
+    #[arg(long)]
+    pub sample_period: Option<f64>,
+    /// Plant integration step (s; default 1e-4).
+    #[arg(long, default_value_t = 1e-4)]
+    pub dt: f64,
+    /// Write the time series as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Keep every N-th plant step in the CSV (1 keeps all: the torque ripples at ΔT).
+    #[arg(long, default_value_t = 1)]
+    pub record_every: usize,
+    /// Write the summary as JSON to FILE, or to stdout with `-`.
+    #[arg(long, value_name = "FILE|-")]
+    pub summary_json: Option<String>,
+}

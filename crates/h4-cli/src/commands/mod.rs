@@ -1,0 +1,52 @@
+//! The subcommands.
+
+mod kinematics;
+mod paper;
+mod run;
+
+use std::path::Path;
+
+use anyhow::Context;
+use h4_core::Params;
+
+use crate::cli::{Cli, Command};
+
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    let params = load_params(cli.params.as_deref())?;
+    match cli.command {
+        Command::Params => {
+            print_out(&params.to_json());
+            Ok(())
+        }
+        Command::Ik {
+            x_m,
+            y_m,
+            z_m,
+            alpha_deg,
+            mode,
+        } => kinematics::ik(params, [x_m, y_m, z_m, alpha_deg], mode),
+        Command::Fk {
+            t1_deg,
+            t2_deg,
+            t3_deg,
+            t4_deg,
+        } => kinematics::fk(params, [t1_deg, t2_deg, t3_deg, t4_deg]),
+        Command::Run(args) => run::run(params, &args),
+        Command::Paper { out } => paper::paper(params, &out),
+    }
+}
+
+fn load_params(path: Option<&Path>) -> anyhow::Result<Params> {
+    let Some(path) = path else {
+        return Ok(Params::default());
+    };
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read parameter file {}", path.display()))?;
+    Params::from_json(&text).with_context(|| format!("in {}", path.display()))
+}
+
+/// Writes a line to stdout (the CLI's output).
+#[allow(clippy::print_stdout)]
+pub(crate) fn print_out(text: &str) {
+    println!("{text}");
+}
