@@ -23,12 +23,18 @@ impl H4App {
             .storage
             .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
             .unwrap_or_default();
+        // Dark panels frame the dark 3D view better than the light default.
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
         let mut app = Self::headless(settings);
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
             let samples = view3d::install(render_state);
             let info = render_state.adapter.get_info();
             app.gpu = true;
-            app.backend = format!("{:?} · {} · {samples}× MSAA", info.backend, info.name);
+            app.backend = if info.name.is_empty() {
+                format!("{:?} · {samples}× MSAA", info.backend)
+            } else {
+                format!("{:?} · {} · {samples}× MSAA", info.backend, info.name)
+            };
             log::info!("3D view on {}", app.backend);
         }
         app

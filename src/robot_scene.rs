@@ -7,7 +7,7 @@ use crate::robot_points::RobotPoints;
 use crate::view3d::Scene;
 
 /// Height of the drawn floor grid (below the tool tip at the home pose).
-pub const FLOOR_Z_M: f32 = -0.64;
+pub const FLOOR_Z_M: f32 = -0.66;
 /// Spacing of the parallelogram rods along the motor axis (visual only).
 const ROD_SPACING_M: f32 = 0.06;
 
@@ -39,7 +39,7 @@ fn motor_axis(a: Vec3) -> Vec3 {
     Vec3::new(-azimuth.sin(), azimuth.cos(), 0.0)
 }
 
-/// Floor grid (10 cm squares, 50 cm lines brighter) and base-frame axes at the floor origin.
+/// Floor grid (5 cm squares, every 50 cm brighter) and base-frame axes in a floor corner.
 pub fn add_floor(scene: &mut Scene) {
     let half = 0.5_f32;
     let step = 0.05_f32;
@@ -62,7 +62,8 @@ pub fn add_floor(scene: &mut Scene) {
             color,
         );
     }
-    let o = Vec3::new(0.0, 0.0, FLOOR_Z_M + 0.001);
+    // In a corner, so the tool's shadow does not hide it.
+    let o = Vec3::new(-half, -half, FLOOR_Z_M + 0.001);
     let len = 0.12;
     for (axis, color) in [
         (Vec3::X, Color32::from_rgb(220, 60, 60)),

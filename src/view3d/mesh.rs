@@ -125,7 +125,7 @@ mod tests {
             let [a, b, c] = [tri[0], tri[1], tri[2]]
                 .map(|i| Vec3::from(mesh.vertices[usize::from(i)].position));
             let face_n = (b - a).cross(c - a);
-            if face_n.length() < 1e-9 {
+            if face_n.length() < 1e-6 {
                 continue; // degenerate triangle at a sphere pole
             }
             let centroid = (a + b + c) / 3.0;

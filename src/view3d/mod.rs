@@ -71,7 +71,7 @@ pub fn view_ui(
     }
     if response.hovered() {
         let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
-        camera.zoom(pinch * (scroll * 0.002).exp());
+        camera.zoom(pinch * (scroll * 0.0012).exp());
     }
     if response.double_clicked() {
         camera.reset();
