@@ -5,7 +5,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 #[derive(Debug, Parser)]
-#[command(name = "h4", version, about = "Simulator of the H4 parallel robot (Choi et al., ICRA 2003)")]
+#[command(
+    name = "h4",
+    version,
+    about = "Simulator of the H4 parallel robot (Choi et al., ICRA 2003)"
+)]
 pub struct Cli {
     /// Load robot parameters from this JSON file (see `h4 params`).
     #[arg(long, global = true, value_name = "FILE")]

@@ -1,1 +1,76 @@
-fn main() {}
+//! Criterion benchmarks of the core: kinematics, dynamics and a whole Adept cycle.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use h4_core::{
+    run_cycle, AdeptCycle, ControllerKind, DVec3, DVec4, FkSettings, MotionKinematics, Params,
+    Plant, PlantOptions, PlatePose, Robot, SimConfig, SimplifiedModel, WorkingMode,
+};
+
+fn kinematics(c: &mut Criterion) {
+    let robot = Robot::new(Params::default()).unwrap();
+    let pose = PlatePose::new(DVec3::new(0.05, -0.03, -0.50), 0.2);
+    let theta = robot
+        .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+        .unwrap();
+    // A warm start as in the simulator: the previous step's pose, 0.1 ms of motion away.
+    let guess = PlatePose::new(pose.position + DVec3::new(1e-4, -1e-4, 5e-5), 0.2 - 1e-4);
+    let fk = FkSettings::default();
+    c.bench_function("ik", |b| {
+        b.iter(|| robot.inverse_kinematics(black_box(&pose), WorkingMode::ELBOW_OUT))
+    });
+    c.bench_function("fk_warm", |b| {
+        b.iter(|| robot.forward_kinematics(black_box(theta), black_box(&guess), &fk))
+    });
+    c.bench_function("fk_cold", |b| {
+        b.iter(|| robot.forward_kinematics_cold(black_box(theta), &fk))
+    });
+    c.bench_function("jacobian", |b| {
+        b.iter(|| {
+            robot
+                .configuration(black_box(theta), black_box(&pose))
+                .jacobian()
+        })
+    });
+}
+
+fn dynamics(c: &mut Criterion) {
+    let params = Params::default();
+    let robot = Robot::new(params.clone()).unwrap();
+    let pose = PlatePose::new(DVec3::new(0.05, -0.03, -0.50), 0.2);
+    let theta = robot
+        .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+        .unwrap();
+    let configuration = robot.configuration(theta, &pose);
+    let motion = MotionKinematics::new(&configuration, DVec4::new(2.0, -1.0, 0.5, 1.5)).unwrap();
+    let model = SimplifiedModel::new(&params);
+    let plant = Plant::new(&params, PlantOptions::default());
+    let acc = DVec4::new(50.0, -20.0, 10.0, 30.0);
+    c.bench_function("simplified_inverse_dynamics", |b| {
+        b.iter(|| model.inverse_dynamics(black_box(&motion), black_box(acc), DVec4::ZERO))
+    });
+    c.bench_function("plant_forward_dynamics", |b| {
+        b.iter(|| plant.forward_dynamics(black_box(&motion), black_box(acc), DVec4::ZERO))
+    });
+}
+
+fn whole_cycle(c: &mut Criterion) {
+    let mut group = c.benchmark_group("adept_cycle");
+    group.sample_size(20);
+    for (name, tc) in [("dynamic_0.84s", 0.84), ("dynamic_0.49s", 0.49)] {
+        let config = SimConfig {
+            controller: ControllerKind::Dynamic,
+            ..SimConfig::default()
+        };
+        let cycle = AdeptCycle::new(tc).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| run_cycle(Params::default(), config, black_box(cycle), 10).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, kinematics, dynamics, whole_cycle);
+criterion_main!(benches);

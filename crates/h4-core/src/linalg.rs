@@ -1,5 +1,8 @@
 //! Small dense helpers for the 4×4 systems of the velocity model and the mass matrices.
 
+// Index loops mirror the textbook formulas (Jacobi rotations, Cholesky) one to one.
+#![allow(clippy::needless_range_loop)]
+
 use glam::{DMat4, DVec4};
 
 /// Builds a matrix from its rows.
@@ -12,11 +15,6 @@ pub(crate) fn at(m: &DMat4, row: usize, col: usize) -> f64 {
     m.col(col)[row]
 }
 
-/// Outer product a·bᵀ.
-pub(crate) fn outer(a: DVec4, b: DVec4) -> DMat4 {
-    DMat4::from_cols(a * b.x, a * b.y, a * b.z, a * b.w)
-}
-
 /// Diagonal matrix.
 pub(crate) fn diag(d: DVec4) -> DMat4 {
     DMat4::from_diagonal(d)
@@ -25,9 +23,12 @@ pub(crate) fn diag(d: DVec4) -> DMat4 {
 /// Ratio |det M| / Π‖row‖: 1 for orthogonal rows, 0 when singular (Hadamard's inequality).
 pub(crate) fn hadamard_ratio(m: &DMat4) -> f64 {
     let t = m.transpose();
-    let norms = t.x_axis.length() * t.y_axis.length() * t.z_axis.length() * t.w_axis.length();
-    if norms > 0.0 {
-        m.determinant().abs() / norms
+    let norms_sq = t.x_axis.length_squared()
+        * t.y_axis.length_squared()
+        * t.z_axis.length_squared()
+        * t.w_axis.length_squared();
+    if norms_sq > 0.0 {
+        m.determinant().abs() / norms_sq.sqrt()
     } else {
         0.0
     }
@@ -112,11 +113,6 @@ fn cholesky(m: &DMat4) -> Option<[[f64; 4]; 4]> {
     Some(l)
 }
 
-/// True when the symmetric matrix is positive definite (Cholesky succeeds).
-pub(crate) fn is_positive_definite(m: &DMat4) -> bool {
-    cholesky(m).is_some()
-}
-
 /// Solves M·x = b for a symmetric positive definite M; None if M is not.
 pub(crate) fn solve_spd(m: &DMat4, b: DVec4) -> Option<DVec4> {
     let l = cholesky(m)?;
@@ -157,10 +153,9 @@ mod tests {
         for (got, want) in e.iter().zip(expected) {
             assert!((got - want).abs() < 1e-12, "{e:?}");
         }
-        assert!(is_positive_definite(&m));
         let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
         let x = solve_spd(&m, b).unwrap();
         assert!((m * x - b).length() < 1e-14);
-        assert!(!is_positive_definite(&(-m)));
+        assert!(solve_spd(&(-m), b).is_none());
     }
 }

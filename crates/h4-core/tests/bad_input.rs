@@ -2,9 +2,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use h4_core::{
-    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, IkError, Params, ParamsError,
-    PlateTrajectory, PlatePose, ReferenceError, Robot, SimConfig, SimError, Simulation,
-    SingularityError, TrajectoryError, WorkingMode,
+    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, IkError, Params, ParamsError, PlatePose,
+    PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation, SingularityError,
+    TrajectoryError, WorkingMode,
 };
 
 fn adept_sim() -> Simulation {
@@ -25,7 +25,11 @@ fn unreachable_target_is_refused_and_the_run_goes_on() {
         .move_to(PlatePose::new(DVec3::new(0.0, 0.0, -1.5), 0.0))
         .unwrap_err();
     match err {
-        SimError::TargetUnreachable(ReferenceError::Ik(IkError::Unreachable { leg, excess_m, .. })) => {
+        SimError::TargetUnreachable(ReferenceError::Ik(IkError::Unreachable {
+            leg,
+            excess_m,
+            ..
+        })) => {
             assert!((1..=4).contains(&leg));
             assert!(excess_m > 0.0);
         }
@@ -40,10 +44,22 @@ fn unreachable_target_is_refused_and_the_run_goes_on() {
 fn non_finite_and_negative_parameters_are_rejected() {
     let mut p = Params::default();
     p.geometry.rod_length_m = f64::NAN;
-    assert!(matches!(Robot::new(p), Err(ParamsError::NotFinite { field: "geometry.rod_length_m", .. })));
+    assert!(matches!(
+        Robot::new(p),
+        Err(ParamsError::NotFinite {
+            field: "geometry.rod_length_m",
+            ..
+        })
+    ));
     let mut p = Params::default();
     p.inertia.arm_mass_kg = -0.1;
-    assert!(matches!(p.validate(), Err(ParamsError::Negative { field: "inertia.arm_mass_kg", .. })));
+    assert!(matches!(
+        p.validate(),
+        Err(ParamsError::Negative {
+            field: "inertia.arm_mass_kg",
+            ..
+        })
+    ));
     let mut p = Params::default();
     p.limits.arm_min_rad = 1.0;
     p.limits.arm_max_rad = 0.5;
@@ -55,7 +71,10 @@ fn non_finite_and_negative_parameters_are_rejected() {
 #[test]
 fn zero_or_negative_cycle_time_is_rejected() {
     for t in [0.0, -0.84, 0.03, f64::INFINITY] {
-        assert!(matches!(AdeptCycle::new(t), Err(TrajectoryError::CycleTime { .. })), "{t}");
+        assert!(
+            matches!(AdeptCycle::new(t), Err(TrajectoryError::CycleTime { .. })),
+            "{t}"
+        );
     }
 }
 
@@ -67,7 +86,10 @@ fn invalid_gains_are_rejected_before_running() {
         kv_nm_per_rad_s: 0.0,
         ..Gains::PAPER
     };
-    assert!(matches!(sim.set_config(config), Err(SimError::Params(ParamsError::NotPositive { .. }))));
+    assert!(matches!(
+        sim.set_config(config),
+        Err(SimError::Params(ParamsError::NotPositive { .. }))
+    ));
     config.gains = Gains {
         kp_per_s: f64::NAN,
         ..Gains::PAPER
@@ -75,7 +97,10 @@ fn invalid_gains_are_rejected_before_running() {
     assert!(sim.set_config(config).is_err());
     config.gains = Gains::PAPER;
     config.plant_dt_s = 0.0;
-    assert!(matches!(sim.set_config(config), Err(SimError::PlantStep { .. })));
+    assert!(matches!(
+        sim.set_config(config),
+        Err(SimError::PlantStep { .. })
+    ));
     assert_eq!(sim.config().gains, Gains::PAPER);
 }
 
@@ -92,11 +117,20 @@ fn unstable_gains_stop_the_run_with_a_reason() {
         saturation: false,
         ..SimConfig::default()
     };
-    let err = run_cycle(Params::default(), config, AdeptCycle::new(0.84).unwrap(), 10).unwrap_err();
+    let err = run_cycle(
+        Params::default(),
+        config,
+        AdeptCycle::new(0.84).unwrap(),
+        10,
+    )
+    .unwrap_err();
     match err {
         SimError::Diverged { t_s, reason } => {
             assert!(t_s > 0.0 && t_s < 0.84, "{t_s}");
-            assert!(reason.contains("unstable") || reason.contains("stop"), "{reason}");
+            assert!(
+                reason.contains("unstable") || reason.contains("stop"),
+                "{reason}"
+            );
         }
         other => panic!("unexpected {other:?}"),
     }
@@ -119,7 +153,9 @@ fn a_halted_simulation_keeps_reporting_its_halt() {
         PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
     )
     .unwrap();
-    let err = sim.advance(0.84, |r| assert!(r.theta.is_finite())).unwrap_err();
+    let err = sim
+        .advance(0.84, |r| assert!(r.theta.is_finite()))
+        .unwrap_err();
     assert_eq!(sim.halted(), Some(&err));
     assert_eq!(sim.step().unwrap_err(), err);
     assert!(sim.last_record().theta.is_finite());
@@ -137,12 +173,20 @@ fn singular_pose_is_reported() {
         robot.joint_reference(&plate, WorkingMode::ELBOW_OUT),
         Err(ReferenceError::Singular(SingularityError::Parallel { .. }))
     ));
-    let theta = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT).unwrap();
-    let cond = robot.configuration(theta, &pose).singularity_measures().cond_a;
+    let theta = robot
+        .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+        .unwrap();
+    let cond = robot
+        .configuration(theta, &pose)
+        .singularity_measures()
+        .cond_a;
     assert!(cond > 1e4, "cond(A) at 90.5° = {cond}");
     // A move to it is refused before it starts.
     let mut sim = adept_sim();
-    assert!(matches!(sim.move_to(pose), Err(SimError::TargetUnreachable(ReferenceError::Singular(_)))));
+    assert!(matches!(
+        sim.move_to(pose),
+        Err(SimError::TargetUnreachable(ReferenceError::Singular(_)))
+    ));
     // With the stops opened, the deepest pose IK still solves has arm and rod nearly aligned:
     // a serial singularity, refused as a target.
     let mut params = Params::default();
@@ -150,7 +194,10 @@ fn singular_pose_is_reported() {
     let robot = Robot::new(params.clone()).unwrap();
     let at = |z: f64| PlatePose::new(DVec3::new(0.0, 0.0, z), 0.0);
     let mut z = -0.70;
-    while robot.inverse_kinematics(&at(z - 1e-6), WorkingMode::ELBOW_OUT).is_ok() {
+    while robot
+        .inverse_kinematics(&at(z - 1e-6), WorkingMode::ELBOW_OUT)
+        .is_ok()
+    {
         z -= 1e-6;
     }
     let edge = at(z);
@@ -164,7 +211,9 @@ fn singular_pose_is_reported() {
     assert!(
         matches!(
             refused,
-            Err(SimError::TargetUnreachable(ReferenceError::Singular(SingularityError::Serial { .. })))
+            Err(SimError::TargetUnreachable(ReferenceError::Singular(
+                SingularityError::Serial { .. }
+            )))
         ),
         "{edge:?}: {refused:?}"
     );

@@ -2,13 +2,15 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use h4_core::{
-    integrate_step, DVec4, Integrator, MotionKinematics, Params, Plant, PlantOptions,
-    PlantState, PlatePose, Robot, WorkingMode,
+    integrate_step, DVec4, Integrator, MotionKinematics, Params, Plant, PlantOptions, PlantState,
+    PlatePose, Robot, WorkingMode,
 };
 
 fn energy(robot: &Robot, plant: &Plant, s: &PlantState) -> f64 {
     let cfg = robot.configuration(s.theta, &s.pose);
-    plant.energy(&MotionKinematics::new(cfg, s.theta_dot).unwrap()).total_j()
+    plant
+        .energy(&MotionKinematics::new(&cfg, s.theta_dot).unwrap())
+        .total_j()
 }
 
 /// Largest |E(t) − E(0)| over `steps` steps of 0.1 ms, relative to the energy in motion.
@@ -22,7 +24,9 @@ fn drift(gravity_m_s2: f64, theta_dot: DVec4, steps: usize) -> f64 {
     };
     let plant = Plant::new(&params, options);
     let pose = PlatePose::default();
-    let theta = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT).unwrap();
+    let theta = robot
+        .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+        .unwrap();
     let mut state = PlantState {
         theta,
         theta_dot,
@@ -31,13 +35,17 @@ fn drift(gravity_m_s2: f64, theta_dot: DVec4, steps: usize) -> f64 {
     let e0 = energy(&robot, &plant, &state);
     let kinetic = |s: &PlantState| {
         let cfg = robot.configuration(s.theta, &s.pose);
-        plant.energy(&MotionKinematics::new(cfg, s.theta_dot).unwrap()).kinetic_j
+        plant
+            .energy(&MotionKinematics::new(&cfg, s.theta_dot).unwrap())
+            .kinetic_j
     };
     let mut worst: f64 = 0.0;
     let mut peak_kinetic = kinetic(&state);
     for _ in 0..steps {
-        state = integrate_step(&robot, &plant, &state, 1e-4, Integrator::Rk4, |_, _| DVec4::ZERO)
-            .unwrap();
+        state = integrate_step(&robot, &plant, &state, 1e-4, Integrator::Rk4, |_, _| {
+            DVec4::ZERO
+        })
+        .unwrap();
         worst = worst.max((energy(&robot, &plant, &state) - e0).abs());
         peak_kinetic = peak_kinetic.max(kinetic(&state));
     }

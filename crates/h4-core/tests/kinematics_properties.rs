@@ -16,13 +16,20 @@ fn fk_of_ik_is_the_identity() {
     for _ in 0..SAMPLES {
         let (pose, theta) = sample_pose(&robot, &mut rng);
         // Warm start from a nearby guess, as the simulator does.
-        let guess = PlatePose::new(pose.position + glam::DVec3::splat(0.01), pose.alpha_rad - 0.02);
+        let guess = PlatePose::new(
+            pose.position + glam::DVec3::splat(0.01),
+            pose.alpha_rad - 0.02,
+        );
         for found in [
             robot.forward_kinematics(theta, &guess, &settings).unwrap(),
             robot.forward_kinematics_cold(theta, &settings).unwrap(),
         ] {
-            let err = (found.position - pose.position).length() + (found.alpha_rad - pose.alpha_rad).abs();
-            assert!(err < 1e-10, "pose {pose:?}: FK gave {found:?} (error {err:e})");
+            let err = (found.position - pose.position).length()
+                + (found.alpha_rad - pose.alpha_rad).abs();
+            assert!(
+                err < 1e-10,
+                "pose {pose:?}: FK gave {found:?} (error {err:e})"
+            );
         }
     }
 }
@@ -37,12 +44,19 @@ fn jacobian_matches_finite_differences() {
         let (pose, theta) = sample_pose(&robot, &mut rng);
         let rates = random_rates(&mut rng, 1.0);
         let j = robot.configuration(theta, &pose).jacobian().unwrap();
-        let plus = robot.forward_kinematics(theta + rates * h, &pose, &settings).unwrap();
-        let minus = robot.forward_kinematics(theta - rates * h, &pose, &settings).unwrap();
+        let plus = robot
+            .forward_kinematics(theta + rates * h, &pose, &settings)
+            .unwrap();
+        let minus = robot
+            .forward_kinematics(theta - rates * h, &pose, &settings)
+            .unwrap();
         let fd = (plus.to_vec4() - minus.to_vec4()) / (2.0 * h);
         let analytic = j * rates;
         let err = (fd - analytic).abs().max_element();
-        assert!(err < 1e-6 * (1.0 + analytic.abs().max_element()), "J·θ̇ {analytic} vs FD {fd}");
+        assert!(
+            err < 1e-6 * (1.0 + analytic.abs().max_element()),
+            "J·θ̇ {analytic} vs FD {fd}"
+        );
     }
 }
 
@@ -59,11 +73,18 @@ fn jdot_thetadot_matches_finite_differences() {
         let cfg = robot.configuration(theta, &pose);
         let twist = cfg.twist(rates).unwrap();
         let analytic = cfg.twist_rate_bias(rates, twist).unwrap();
-        let plus = robot.forward_kinematics(theta + rates * h, &pose, &settings).unwrap();
-        let minus = robot.forward_kinematics(theta - rates * h, &pose, &settings).unwrap();
+        let plus = robot
+            .forward_kinematics(theta + rates * h, &pose, &settings)
+            .unwrap();
+        let minus = robot
+            .forward_kinematics(theta - rates * h, &pose, &settings)
+            .unwrap();
         let fd = (plus.to_vec4() - 2.0 * pose.to_vec4() + minus.to_vec4()) / (h * h);
         let err = (fd - analytic).abs().max_element();
-        assert!(err < 1e-4 * (1.0 + analytic.abs().max_element()), "J̇θ̇ {analytic} vs FD {fd}");
+        assert!(
+            err < 1e-4 * (1.0 + analytic.abs().max_element()),
+            "J̇θ̇ {analytic} vs FD {fd}"
+        );
     }
 }
 

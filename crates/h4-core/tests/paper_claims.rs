@@ -10,9 +10,14 @@ fn run(controller: ControllerKind, cycle_time_s: f64, saturation: bool) -> Metri
         saturation,
         ..SimConfig::default()
     };
-    run_cycle(Params::default(), config, AdeptCycle::new(cycle_time_s).unwrap(), 100)
-        .unwrap()
-        .metrics
+    run_cycle(
+        Params::default(),
+        config,
+        AdeptCycle::new(cycle_time_s).unwrap(),
+        100,
+    )
+    .unwrap()
+    .metrics
 }
 
 #[test]
@@ -33,17 +38,32 @@ fn dynamic_control_beats_feed_forward_which_beats_pd() {
 fn dynamic_control_torques_match_fig_13() {
     let slow = run(ControllerKind::Dynamic, 0.84, false);
     let fast = run(ControllerKind::Dynamic, 0.49, false);
-    assert!(slow.worst_torque_nm() <= 5.0, "0.84 s peak {}", slow.worst_torque_nm());
-    assert!(fast.worst_torque_nm() > 14.0, "0.49 s peak {}", fast.worst_torque_nm());
+    assert!(
+        slow.worst_torque_nm() <= 5.0,
+        "0.84 s peak {}",
+        slow.worst_torque_nm()
+    );
+    assert!(
+        fast.worst_torque_nm() > 14.0,
+        "0.49 s peak {}",
+        fast.worst_torque_nm()
+    );
     // The faster cycle tracks worse even with dynamic control.
     assert!(fast.worst_joint_error_rad() > slow.worst_joint_error_rad());
-    assert!(fast.peak_speed_rad_s < 23.56, "the Adept cycle stays under the rated speed");
+    assert!(
+        fast.peak_speed_rad_s < 23.56,
+        "the Adept cycle stays under the rated speed"
+    );
 }
 
 #[test]
 fn saturation_caps_the_torque_at_fourteen_newton_metres() {
     let limited = run(ControllerKind::Dynamic, 0.49, true);
-    assert!(limited.worst_torque_nm() <= 14.0 + 1e-12, "{}", limited.worst_torque_nm());
+    assert!(
+        limited.worst_torque_nm() <= 14.0 + 1e-12,
+        "{}",
+        limited.worst_torque_nm()
+    );
     assert!(limited.saturated_fraction > 0.0);
     let free = run(ControllerKind::Dynamic, 0.49, false);
     assert!(limited.worst_joint_error_rad() > free.worst_joint_error_rad());

@@ -32,7 +32,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             t4_deg,
         } => kinematics::fk(params, [t1_deg, t2_deg, t3_deg, t4_deg]),
         Command::Run(args) => run::run(params, &args),
-        Command::Paper { out } => paper::paper(params, &out),
+        Command::Paper { out } => paper::paper(&params, &out),
     }
 }
 

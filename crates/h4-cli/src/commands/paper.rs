@@ -73,7 +73,7 @@ impl Traces {
     }
 }
 
-pub fn paper(params: Params, out: &Path) -> anyhow::Result<()> {
+pub fn paper(params: &Params, out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut runs = Vec::new();
     for s in &SCENARIOS {
@@ -100,11 +100,7 @@ pub fn paper(params: Params, out: &Path) -> anyhow::Result<()> {
 }
 
 fn tracking_figure(s: &Scenario, tr: &Traces, path: &Path) -> anyhow::Result<()> {
-    let series = |label, y| Series {
-        label,
-        x: &tr.t,
-        y,
-    };
+    let series = |label, y| Series { label, x: &tr.t, y };
     let panel = |title, y_label, series| Panel {
         title,
         x_label: "t [s]",
@@ -188,7 +184,10 @@ fn metrics_table(runs: &[(&Scenario, Traces, Summary)]) -> String {
     for (s, _, sum) in runs {
         let m = &sum.metrics;
         let list = |v: [f64; 4], k: f64, d: usize| {
-            v.iter().map(|x| format!("{:.d$}", x * k)).collect::<Vec<_>>().join(", ")
+            v.iter()
+                .map(|x| format!("{:.d$}", x * k))
+                .collect::<Vec<_>>()
+                .join(", ")
         };
         let _ = writeln!(
             t,

@@ -85,8 +85,8 @@ pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
 }
 
 pub fn write_csv(path: &std::path::Path, records: &[StepRecord]) -> anyhow::Result<()> {
-    let file = std::fs::File::create(path)
-        .with_context(|| format!("cannot create {}", path.display()))?;
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut out = std::io::BufWriter::new(file);
     writeln!(out, "{}", StepRecord::CSV_HEADER)?;
     for r in records {

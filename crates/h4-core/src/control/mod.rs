@@ -111,7 +111,12 @@ mod tests {
 
     #[test]
     fn servo_clips_and_flags() {
-        let out = servo_torque(11.0, DVec4::new(2.0, 0.0, 0.0, -2.0), DVec4::ZERO, Some(14.0));
+        let out = servo_torque(
+            11.0,
+            DVec4::new(2.0, 0.0, 0.0, -2.0),
+            DVec4::ZERO,
+            Some(14.0),
+        );
         assert_eq!(out.torque, DVec4::new(14.0, 0.0, 0.0, -14.0));
         assert_eq!(out.saturated, [true, false, false, true]);
         let free = servo_torque(11.0, DVec4::splat(2.0), DVec4::ZERO, None);

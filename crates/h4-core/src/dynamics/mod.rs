@@ -28,7 +28,12 @@ pub(crate) fn plate_mass_matrix(
     plate_mass: f64,
     plate_inertia: f64,
 ) -> glam::DMat4 {
-    let mut m = crate::linalg::diag(DVec4::new(plate_mass, plate_mass, plate_mass, plate_inertia));
+    let mut m = crate::linalg::diag(DVec4::new(
+        plate_mass,
+        plate_mass,
+        plate_mass,
+        plate_inertia,
+    ));
     for (r, mk) in offsets.iter().zip(joint_masses) {
         let c0 = DVec4::new(1.0, 0.0, 0.0, -r.y);
         let c1 = DVec4::new(0.0, 1.0, 0.0, r.x);

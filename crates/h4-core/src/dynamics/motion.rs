@@ -6,8 +6,8 @@ use crate::kinematics::{Configuration, SingularityError};
 
 /// J, Ẋ = Jθ̇ and J̇θ̇ at one configuration and joint velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MotionKinematics {
-    pub configuration: Configuration,
+pub struct MotionKinematics<'a> {
+    pub configuration: &'a Configuration,
     pub theta_dot: DVec4,
     /// J = A⁻¹B.
     pub jacobian: DMat4,
@@ -17,8 +17,11 @@ pub struct MotionKinematics {
     pub twist_rate_bias: DVec4,
 }
 
-impl MotionKinematics {
-    pub fn new(configuration: Configuration, theta_dot: DVec4) -> Result<Self, SingularityError> {
+impl<'a> MotionKinematics<'a> {
+    pub fn new(
+        configuration: &'a Configuration,
+        theta_dot: DVec4,
+    ) -> Result<Self, SingularityError> {
         let jacobian = configuration.jacobian()?;
         let twist = jacobian * theta_dot;
         let twist_rate_bias = configuration.twist_rate_bias(theta_dot, twist)?;

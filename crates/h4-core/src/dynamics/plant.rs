@@ -117,8 +117,16 @@ impl Plant {
             plate_mass: i.plate_mass_kg(),
             plate_inertia: i.central_bar_inertia_kgm2,
             gravity: i.gravity_m_s2,
-            viscous: if options.friction { friction.viscous_nm_per_rad_s } else { 0.0 },
-            coulomb: if options.friction { friction.coulomb_nm } else { 0.0 },
+            viscous: if options.friction {
+                friction.viscous_nm_per_rad_s
+            } else {
+                0.0
+            },
+            coulomb: if options.friction {
+                friction.coulomb_nm
+            } else {
+                0.0
+            },
             coulomb_smoothing: friction.coulomb_smoothing_rad_s,
             options,
         }
@@ -138,8 +146,8 @@ impl Plant {
     }
 
     /// M(θ) and q(θ, θ̇) − Q_g(θ): M·θ̈ + q − Q_g = τ − τ_friction.
-    pub fn mass_matrix_and_bias(&self, motion: &MotionKinematics) -> (DMat4, DVec4) {
-        let cfg = &motion.configuration;
+    pub fn mass_matrix_and_bias(&self, motion: &MotionKinematics<'_>) -> (DMat4, DVec4) {
+        let cfg = motion.configuration;
         let j = motion.jacobian;
         let jt = j.transpose();
         let g = DVec3::new(0.0, 0.0, -self.gravity);
@@ -180,9 +188,11 @@ impl Plant {
             m.col_mut(i)[i] += self.rotor_inertia + self.m_bb * tangent.length_squared();
             if self.m_bc != 0.0 {
                 // Cross terms m_bc(e_i q_iᵀ + q_i e_iᵀ), q_i = (T_kJ)ᵀ ∂B_i/∂θ_i.
-                let q = jt * joint_map_transpose(r, tangent);
-                let e = DVec4::from_array(std::array::from_fn(|c| f64::from(u8::from(c == i))));
-                m += (linalg::outer(e, q) + linalg::outer(q, e)) * self.m_bc;
+                let q = jt * joint_map_transpose(r, tangent) * self.m_bc;
+                *m.col_mut(i) += q;
+                for c in 0..4 {
+                    m.col_mut(c)[i] += q[c];
+                }
                 joint_bias[i] += self.m_bc * tangent.dot(joint_acc[k]);
                 w += joint_map_transpose(r, self.m_bc * elbow_acc);
             }
@@ -195,6 +205,9 @@ impl Plant {
 
     /// Motor friction torque opposing θ̇: viscous plus tanh-smoothed Coulomb.
     pub fn friction_torque(&self, theta_dot: DVec4) -> DVec4 {
+        if self.viscous == 0.0 && self.coulomb == 0.0 {
+            return DVec4::ZERO;
+        }
         let eps = self.coulomb_smoothing.max(f64::MIN_POSITIVE);
         DVec4::from_array(
             theta_dot
@@ -206,7 +219,7 @@ impl Plant {
     /// θ̈ from the motor torques τ and an external plate wrench.
     pub fn forward_dynamics(
         &self,
-        motion: &MotionKinematics,
+        motion: &MotionKinematics<'_>,
         torque: DVec4,
         external_wrench: DVec4,
     ) -> Result<DVec4, PlantError> {
@@ -217,16 +230,16 @@ impl Plant {
     }
 
     /// Torques that hold or move the robot with θ̈ (inverse dynamics of the plant).
-    pub fn inverse_dynamics(&self, motion: &MotionKinematics, theta_ddot: DVec4) -> DVec4 {
+    pub fn inverse_dynamics(&self, motion: &MotionKinematics<'_>, theta_ddot: DVec4) -> DVec4 {
         let (m, bias) = self.mass_matrix_and_bias(motion);
         m * theta_ddot + bias + self.friction_torque(motion.theta_dot)
     }
 
     /// Kinetic energy ½θ̇ᵀMθ̇ and potential energy of all bodies.
-    pub fn energy(&self, motion: &MotionKinematics) -> Energy {
+    pub fn energy(&self, motion: &MotionKinematics<'_>) -> Energy {
         let (m, _) = self.mass_matrix_and_bias(motion);
         let kinetic_j = 0.5 * motion.theta_dot.dot(m * motion.theta_dot);
-        let cfg = &motion.configuration;
+        let cfg = motion.configuration;
         let g = self.gravity;
         let elbow = if self.options.arm_gravity { 1.0 } else { 0.0 };
         let mut potential_j = self.plate_mass * g * cfg.pose.position.z;
@@ -237,7 +250,8 @@ impl Plant {
         for i in 0..4 {
             let b = cfg.elbows[i];
             let a_z = b.z - cfg.arms[i].z;
-            potential_j += elbow * g * (self.arm_mass * (a_z + 0.5 * cfg.arms[i].z) + self.end_weight * b.z);
+            potential_j +=
+                elbow * g * (self.arm_mass * (a_z + 0.5 * cfg.arms[i].z) + self.end_weight * b.z);
         }
         Energy {
             kinetic_j,

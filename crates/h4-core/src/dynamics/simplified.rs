@@ -69,12 +69,17 @@ impl SimplifiedModel {
     /// Inverse dynamics τ(θ, θ̇, θ̈), eq. (4).
     pub fn inverse_dynamics(
         &self,
-        motion: &MotionKinematics,
+        motion: &MotionKinematics<'_>,
         theta_ddot: DVec4,
         external_wrench: DVec4,
     ) -> DVec4 {
         let plate_acc = motion.jacobian * theta_ddot + motion.twist_rate_bias;
-        let w = self.plate_force(&motion.configuration, motion.twist, plate_acc, external_wrench);
+        let w = self.plate_force(
+            motion.configuration,
+            motion.twist,
+            plate_acc,
+            external_wrench,
+        );
         self.motor_side_inertia_kgm2 * theta_ddot + motion.transpose_map(w)
     }
 
@@ -94,7 +99,7 @@ impl SimplifiedModel {
     }
 
     /// I(θ) = I_va + I_m + JᵀM_bcJ + Σ_k (T_kJ)ᵀM_bl(T_kJ), eq. (5).
-    pub fn mass_matrix(&self, motion: &MotionKinematics) -> DMat4 {
+    pub fn mass_matrix(&self, motion: &MotionKinematics<'_>) -> DMat4 {
         let mx = plate_mass_matrix(
             &motion.configuration.joint_offsets,
             [self.lateral_mass_kg; 2],
@@ -106,7 +111,7 @@ impl SimplifiedModel {
     }
 
     /// h(θ, θ̇) such that τ = I(θ)θ̈ + h: velocity products and gravity (eq. 4 with θ̈ = 0).
-    pub fn bias_torque(&self, motion: &MotionKinematics) -> DVec4 {
+    pub fn bias_torque(&self, motion: &MotionKinematics<'_>) -> DVec4 {
         self.inverse_dynamics(motion, DVec4::ZERO, DVec4::ZERO)
     }
 }

@@ -19,7 +19,9 @@ const NEAR_SERIAL_MARGIN: f64 = 0.02;
 /// Why the velocity model cannot be inverted at a configuration.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum SingularityError {
-    #[error("too close to the parallel singularity (|det A| ratio {ratio:.1e}; it lies near α = ±90°)")]
+    #[error(
+        "too close to the parallel singularity (|det A| ratio {ratio:.1e}; it lies near α = ±90°)"
+    )]
     Parallel { ratio: f64 },
     #[error("too close to a serial singularity on leg {leg}: arm and rod are aligned (workspace boundary)")]
     Serial { leg: usize },
@@ -129,7 +131,7 @@ impl Configuration {
         if ratio < NEAR_PARALLEL_RATIO {
             return Err(SingularityError::Parallel { ratio });
         }
-        let margins = self.singularity_measures().serial_margin;
+        let margins = self.serial_margins();
         match (0..4).find(|&i| margins[i] < NEAR_SERIAL_MARGIN) {
             Some(i) => Err(SingularityError::Serial { leg: i + 1 }),
             None => Ok(()),
@@ -169,7 +171,11 @@ impl Configuration {
     }
 
     /// J̇θ̇ = A⁻¹c: the plate acceleration when θ̈ = 0.
-    pub fn twist_rate_bias(&self, theta_dot: DVec4, twist: DVec4) -> Result<DVec4, SingularityError> {
+    pub fn twist_rate_bias(
+        &self,
+        theta_dot: DVec4,
+        twist: DVec4,
+    ) -> Result<DVec4, SingularityError> {
         Ok(*self.a_inverse()? * self.acceleration_bias(theta_dot, twist))
     }
 
@@ -214,7 +220,10 @@ mod tests {
         for (r, row) in expected.iter().enumerate() {
             for (c, want) in row.iter().enumerate() {
                 let got = linalg::at(&j, r, c);
-                assert!((got - want).abs() < 6e-4 * want.abs().max(1.0), "J[{r}][{c}] = {got}");
+                assert!(
+                    (got - want).abs() < 6e-4 * want.abs().max(1.0),
+                    "J[{r}][{c}] = {got}"
+                );
             }
         }
     }
@@ -223,7 +232,10 @@ mod tests {
     fn condition_of_a_grows_towards_ninety_degrees() {
         for (alpha, cond) in [(0.0, 24.0), (40.0, 31.0), (-60.0, 47.0), (80.0, 130.0)] {
             let got = at_home(alpha).singularity_measures().cond_a;
-            assert!((got - cond).abs() < 0.04 * cond, "cond(A) at {alpha}° = {got}");
+            assert!(
+                (got - cond).abs() < 0.04 * cond,
+                "cond(A) at {alpha}° = {got}"
+            );
         }
     }
 }

@@ -18,6 +18,9 @@ pub struct FkSettings {
     pub continuation_steps: usize,
 }
 
+/// Frozen-Jacobian steps tried by [`Robot::forward_configuration_near`] before full Newton.
+const CHORD_ITERATIONS: usize = 3;
+
 impl Default for FkSettings {
     fn default() -> Self {
         Self {
@@ -94,6 +97,46 @@ impl Robot {
             iterations: settings.max_iterations,
             residual_m: residual,
         })
+    }
+
+    /// Forward kinematics from a nearby closed configuration (e.g. the previous integration
+    /// stage): the first Newton step reuses its A⁻¹ (a chord step), so a good guess costs one
+    /// configuration instead of two. Falls back to full Newton when that is not enough.
+    pub fn forward_configuration_near(
+        &self,
+        theta: DVec4,
+        guess: &PlatePose,
+        nearby: &Configuration,
+        settings: &FkSettings,
+    ) -> Result<Configuration, FkError> {
+        if !theta.is_finite() || !guess.is_finite() {
+            return Err(FkError::NonFinite);
+        }
+        let Ok(a_inv) = nearby.a_inverse() else {
+            return self.forward_configuration(theta, guess, settings);
+        };
+        let m = self.params().geometry.rod_length_m;
+        let elbows = self.elbows(theta);
+        // Chord iterations: positions only, A⁻¹ frozen; each shrinks the error by about the
+        // relative change of A since `nearby` (~1e-4 within a plant step).
+        let mut x = *guess;
+        for _ in 0..CHORD_ITERATIONS {
+            let attachments = self.attachments(&x);
+            let f = DVec4::from_array(std::array::from_fn(|i| {
+                (attachments[i] - elbows[i]).length_squared() - m * m
+            }));
+            if (f.abs() / (2.0 * m)).max_element() < 0.01 * settings.tolerance_m {
+                break;
+            }
+            x = PlatePose::from_vec4(x.to_vec4() - (*a_inv * f) * 0.5);
+        }
+        let cfg = self.configuration(theta, &x);
+        let residual = cfg.closure_errors_m().abs().max_element();
+        if residual < settings.tolerance_m {
+            Ok(cfg)
+        } else {
+            self.forward_configuration(theta, &x, settings)
+        }
     }
 
     /// Forward kinematics without a guess: follows θ from the home configuration in small

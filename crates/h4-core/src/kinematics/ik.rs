@@ -115,7 +115,11 @@ impl Robot {
     }
 
     /// Motor angles for a pose in a working mode, eq. (2), checked against the arm stops.
-    pub fn inverse_kinematics(&self, pose: &PlatePose, mode: WorkingMode) -> Result<DVec4, IkError> {
+    pub fn inverse_kinematics(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<DVec4, IkError> {
         if !pose.is_finite() {
             return Err(IkError::NonFinite);
         }
@@ -189,7 +193,10 @@ mod tests {
         let mode = WorkingMode::from_index(0b0001);
         assert_eq!(mode.index(), 1);
         let err = robot.inverse_kinematics(&PlatePose::default(), mode);
-        assert!(matches!(err, Err(IkError::OutOfRange { leg: 1, .. })), "{err:?}");
+        assert!(
+            matches!(err, Err(IkError::OutOfRange { leg: 1, .. })),
+            "{err:?}"
+        );
         let a = robot
             .leg_angle(0, &PlatePose::default(), Branch::ElbowIn)
             .unwrap();

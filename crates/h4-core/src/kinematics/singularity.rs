@@ -23,17 +23,22 @@ impl SingularityMeasures {
 }
 
 impl Configuration {
+    /// |B_ii| / (|∂B_i/∂θ_i|·|s_i|) per leg.
+    pub fn serial_margins(&self) -> [f64; 4] {
+        std::array::from_fn(|i| {
+            let s = self.elbow_tangents[i].length() * self.rods[i].length();
+            if s > 0.0 {
+                self.b[i].abs() / s
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// Serial margins, det A and cond(A).
     pub fn singularity_measures(&self) -> SingularityMeasures {
         SingularityMeasures {
-            serial_margin: std::array::from_fn(|i| {
-                let s = self.elbow_tangents[i].length() * self.rods[i].length();
-                if s > 0.0 {
-                    self.b[i].abs() / s
-                } else {
-                    0.0
-                }
-            }),
+            serial_margin: self.serial_margins(),
             det_a: self.a.determinant(),
             cond_a: linalg::condition_number(&self.a),
         }

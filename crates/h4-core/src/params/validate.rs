@@ -44,10 +44,16 @@ impl Params {
             ("inertia.arm_inertia_kgm2", i.arm_inertia_kgm2),
             ("inertia.motor_inertia_kgm2", i.motor_inertia_kgm2),
             ("inertia.central_bar_mass_kg", i.central_bar_mass_kg),
-            ("inertia.central_bar_inertia_kgm2", i.central_bar_inertia_kgm2),
+            (
+                "inertia.central_bar_inertia_kgm2",
+                i.central_bar_inertia_kgm2,
+            ),
             ("limits.max_torque_nm", l.max_torque_nm),
             ("limits.rated_speed_rad_s", l.rated_speed_rad_s),
-            ("friction.coulomb_smoothing_rad_s", f.coulomb_smoothing_rad_s),
+            (
+                "friction.coulomb_smoothing_rad_s",
+                f.coulomb_smoothing_rad_s,
+            ),
             ("gains.kv_nm_per_rad_s", k.kv_nm_per_rad_s),
             ("gains.sample_period_s", k.sample_period_s),
         ];

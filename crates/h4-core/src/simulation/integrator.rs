@@ -34,24 +34,25 @@ fn solve_fk(
     robot: &Robot,
     theta: DVec4,
     guess: &PlatePose,
+    nearby: &Configuration,
     fk: &FkSettings,
 ) -> Result<Configuration, StepFailure> {
     robot
-        .forward_configuration(theta, guess, fk)
+        .forward_configuration_near(theta, guess, nearby, fk)
         .map_err(|e| StepFailure(e.to_string()))
 }
 
 /// θ̈, the pose and the plate twist at a closed configuration; `torque` gives τ from (θ, θ̇).
 fn acceleration(
     plant: &Plant,
-    configuration: Configuration,
+    configuration: &Configuration,
     theta_dot: DVec4,
     torque: &mut impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<(DVec4, PlatePose, DVec4), StepFailure> {
     let theta = configuration.theta;
     let pose = configuration.pose;
-    let motion = MotionKinematics::new(configuration, theta_dot)
-        .map_err(|e| StepFailure(e.to_string()))?;
+    let motion =
+        MotionKinematics::new(configuration, theta_dot).map_err(|e| StepFailure(e.to_string()))?;
     let tau = torque(theta, theta_dot);
     let acc = plant
         .forward_dynamics(&motion, tau, DVec4::ZERO)
@@ -68,7 +69,9 @@ pub fn integrate_step(
     integrator: Integrator,
     torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<PlantState, StepFailure> {
-    let start = solve_fk(robot, state.theta, &state.pose, &FkSettings::default())?;
+    let start = robot
+        .forward_configuration(state.theta, &state.pose, &FkSettings::default())
+        .map_err(|e| StepFailure(e.to_string()))?;
     integrate_from(robot, plant, state, start, dt_s, integrator, torque).map(|(s, _)| s)
 }
 
@@ -84,31 +87,33 @@ pub(crate) fn integrate_from(
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<(PlantState, Configuration), StepFailure> {
     let fk = FkSettings::default();
-    let predict = |pose: &PlatePose, twist: DVec4, h: f64| PlatePose::from_vec4(pose.to_vec4() + twist * h);
+    let predict =
+        |pose: &PlatePose, twist: DVec4, h: f64| PlatePose::from_vec4(pose.to_vec4() + twist * h);
     let (q0, w0) = (state.theta, state.theta_dot);
-    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
-    let (theta, theta_dot, guess) = match integrator {
+    let (a1, p1, x1) = acceleration(plant, &start, w0, &mut torque)?;
+    let (theta, theta_dot, guess, nearby) = match integrator {
         Integrator::SemiImplicitEuler => {
             let w = w0 + a1 * dt_s;
-            (q0 + w * dt_s, w, predict(&p1, x1, dt_s))
+            (q0 + w * dt_s, w, predict(&p1, x1, dt_s), start)
         }
         Integrator::Rk4 => {
             let h2 = 0.5 * dt_s;
-            let c2 = solve_fk(robot, q0 + w0 * h2, &predict(&p1, x1, h2), &fk)?;
-            let (a2, p2, x2) = acceleration(plant, c2, w0 + a1 * h2, &mut torque)?;
+            let c2 = solve_fk(robot, q0 + w0 * h2, &predict(&p1, x1, h2), &start, &fk)?;
+            let (a2, p2, x2) = acceleration(plant, &c2, w0 + a1 * h2, &mut torque)?;
             let w2 = w0 + a1 * h2;
-            let c3 = solve_fk(robot, q0 + w2 * h2, &p2, &fk)?;
-            let (a3, p3, _) = acceleration(plant, c3, w0 + a2 * h2, &mut torque)?;
+            let c3 = solve_fk(robot, q0 + w2 * h2, &p2, &c2, &fk)?;
+            let (a3, p3, _) = acceleration(plant, &c3, w0 + a2 * h2, &mut torque)?;
             let w3 = w0 + a2 * h2;
-            let c4 = solve_fk(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &fk)?;
-            let (a4, _, _) = acceleration(plant, c4, w0 + a3 * dt_s, &mut torque)?;
+            let c4 = solve_fk(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &c3, &fk)?;
+            let (a4, p4, _) = acceleration(plant, &c4, w0 + a3 * dt_s, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
             let theta = q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0);
             let theta_dot = w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0);
-            (theta, theta_dot, predict(&p1, x1, dt_s))
+            // The 4th stage sits at nearly the step's end: the best guess for the final solve.
+            (theta, theta_dot, p4, c4)
         }
     };
-    let end = solve_fk(robot, theta, &guess, &fk)?;
+    let end = solve_fk(robot, theta, &guess, &nearby, &fk)?;
     let next = PlantState {
         theta,
         theta_dot,

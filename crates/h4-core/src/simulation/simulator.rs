@@ -214,7 +214,9 @@ impl Simulation {
             self.plant = Plant::new(self.robot.params(), config.plant);
         }
         if config.gains.sample_period_s != self.config.gains.sample_period_s {
-            self.next_sample_s = self.next_sample_s.min(self.time_s + config.gains.sample_period_s);
+            self.next_sample_s = self
+                .next_sample_s
+                .min(self.time_s + config.gains.sample_period_s);
         }
         self.config = config;
         Ok(())
@@ -371,12 +373,7 @@ impl Simulation {
 
     fn check_runaway(&self) -> Result<(), SimError> {
         let r = &self.last;
-        let fail = |reason: String| {
-            Err(SimError::Diverged {
-                t_s: r.t_s,
-                reason,
-            })
-        };
+        let fail = |reason: String| Err(SimError::Diverged { t_s: r.t_s, reason });
         if !(r.theta.is_finite() && r.theta_dot.is_finite() && r.pose.is_finite()) {
             return fail("the state is no longer a finite number".into());
         }
@@ -398,7 +395,9 @@ impl Simulation {
                 ));
             }
             let th = r.theta[i];
-            if th < limits.arm_min_rad - STOP_OVERTRAVEL_RAD || th > limits.arm_max_rad + STOP_OVERTRAVEL_RAD {
+            if th < limits.arm_min_rad - STOP_OVERTRAVEL_RAD
+                || th > limits.arm_max_rad + STOP_OVERTRAVEL_RAD
+            {
                 return fail(format!(
                     "arm {} hit its mechanical stop at {:.1}°",
                     i + 1,
@@ -454,9 +453,17 @@ fn check_reachable(
     mode: WorkingMode,
 ) -> Result<(), SimError> {
     let duration = trajectory.duration_s();
-    let n = if duration > 0.0 { REACH_CHECK_SAMPLES } else { 0 };
+    let n = if duration > 0.0 {
+        REACH_CHECK_SAMPLES
+    } else {
+        0
+    };
     for k in 0..=n {
-        let t_s = if n == 0 { 0.0 } else { duration * k as f64 / n as f64 };
+        let t_s = if n == 0 {
+            0.0
+        } else {
+            duration * k as f64 / n as f64
+        };
         robot
             .joint_reference(&trajectory.sample(t_s), mode)
             .map_err(|source| SimError::Unreachable { t_s, source })?;

@@ -66,7 +66,11 @@ impl AdeptCycle {
     pub fn validate(&self) -> Result<(), TrajectoryError> {
         let checks = [
             ("height_m", self.height_m, self.height_m.is_finite()),
-            ("dwell_s", self.dwell_s, self.dwell_s >= 0.0 && self.dwell_s.is_finite()),
+            (
+                "dwell_s",
+                self.dwell_s,
+                self.dwell_s >= 0.0 && self.dwell_s.is_finite(),
+            ),
             (
                 "corner_overlap",
                 self.corner_overlap,
@@ -121,7 +125,10 @@ impl AdeptCycle {
         let zv = self.height_m * (rise_v - fall_v);
         let za = self.height_m * (rise_a - fall_a);
         // Traverse over [0.2 − overlap, 0.8 + overlap].
-        let (lo, hi) = (LIFT_FRACTION - self.corner_overlap, 1.0 - LIFT_FRACTION + self.corner_overlap);
+        let (lo, hi) = (
+            LIFT_FRACTION - self.corner_overlap,
+            1.0 - LIFT_FRACTION + self.corner_overlap,
+        );
         let (s, sv, sa) = segment(&self.law, u, lo, hi, (hi - lo) * tm);
         let delta = b.to_vec4() - a.to_vec4();
         let up = DVec4::new(0.0, 0.0, 1.0, 0.0);
@@ -182,7 +189,11 @@ mod tests {
                 let fd_a = (v(t + h) - v(t - h)) / (2.0 * h);
                 let s = c.sample(t);
                 assert!((fd_v - s.velocity).abs().max_element() < 1e-6, "v at {t}");
-                assert!((fd_a - s.acceleration).abs().max_element() < 1e-3 * (1.0 + s.acceleration.abs().max_element()), "a at {t}");
+                assert!(
+                    (fd_a - s.acceleration).abs().max_element()
+                        < 1e-3 * (1.0 + s.acceleration.abs().max_element()),
+                    "a at {t}"
+                );
             }
         }
     }
@@ -190,7 +201,10 @@ mod tests {
     #[test]
     fn too_short_a_cycle_is_rejected() {
         for bad in [0.0, -1.0, 0.04, f64::NAN] {
-            assert!(matches!(AdeptCycle::new(bad), Err(TrajectoryError::CycleTime { .. })));
+            assert!(matches!(
+                AdeptCycle::new(bad),
+                Err(TrajectoryError::CycleTime { .. })
+            ));
         }
     }
 }

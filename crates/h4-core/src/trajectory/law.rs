@@ -53,7 +53,9 @@ impl MotionLaw {
         match *self {
             Self::Quintic => 1.875,
             Self::Cycloidal => 2.0,
-            Self::TrapezoidalVelocity { accel_fraction } => 1.0 / (1.0 - accel_fraction.clamp(1e-3, 0.5)),
+            Self::TrapezoidalVelocity { accel_fraction } => {
+                1.0 / (1.0 - accel_fraction.clamp(1e-3, 0.5))
+            }
         }
     }
 }
@@ -67,7 +69,9 @@ mod tests {
         let laws = [
             MotionLaw::Quintic,
             MotionLaw::Cycloidal,
-            MotionLaw::TrapezoidalVelocity { accel_fraction: 0.25 },
+            MotionLaw::TrapezoidalVelocity {
+                accel_fraction: 0.25,
+            },
         ];
         for law in laws {
             assert_eq!(law.eval(0.0).0, 0.0);
@@ -79,9 +83,15 @@ mod tests {
                 let (s0, v0, a0) = law.eval(t);
                 let (sp, vp, _) = law.eval(t + h);
                 let (sm, vm, _) = law.eval(t - h);
-                assert!(((sp - sm) / (2.0 * h) - v0).abs() < 1e-6, "{law:?} velocity at {t}");
-                assert!(((vp - vm) / (2.0 * h) - a0).abs() < 1e-4, "{law:?} accel at {t}");
-                assert!(s0 >= 0.0 && s0 <= 1.0);
+                assert!(
+                    ((sp - sm) / (2.0 * h) - v0).abs() < 1e-6,
+                    "{law:?} velocity at {t}"
+                );
+                assert!(
+                    ((vp - vm) / (2.0 * h) - a0).abs() < 1e-4,
+                    "{law:?} accel at {t}"
+                );
+                assert!((0.0..=1.0).contains(&s0));
                 assert!(v0 <= law.peak_velocity() + 1e-12);
             }
         }
