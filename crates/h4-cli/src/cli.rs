@@ -75,25 +75,25 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value = "dynamic")]
     pub controller: ControllerArg,
     /// Cycle time Tc (s).
-    #[arg(long, default_value_t = 0.84)]
+    #[arg(long, default_value_t = 0.84, allow_negative_numbers = true)]
     pub cycle_time: f64,
     /// Clip the driver torque at the motor limit (14 N·m).
     #[arg(long, value_enum, default_value = "off")]
     pub saturation: OnOff,
     /// Position gain Kp (1/s); default from the parameters (paper: 100).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub kp: Option<f64>,
     /// Velocity gain Kd (paper: 2.5).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub kd: Option<f64>,
     /// Driver gain Kv (N·m per rad/s; paper: 11).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub kv: Option<f64>,
     /// Controller sample period ΔT (s; default 0.001).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
     /// Plant integration step (s; default 1e-4).
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
     pub dt: f64,
     /// Write the time series as CSV.
     #[arg(long, value_name = "FILE")]

@@ -1,0 +1,152 @@
+//! The `h4` binary end to end: output, summaries, and one-line errors with non-zero exits.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn h4(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_h4"))
+        .args(args)
+        .output()
+        .expect("run h4")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("h4-cli-test-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
+/// A failure prints exactly one line on stderr and exits non-zero.
+fn assert_one_line_error(o: &Output, needle: &str) {
+    assert!(!o.status.success(), "expected failure, got {:?}", o.status);
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "stderr: {err}");
+    assert!(err.contains(needle), "stderr {err:?} lacks {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn params_prints_defaults_that_load_back() {
+    let o = h4(&["params"]);
+    assert!(o.status.success());
+    let json = stdout(&o);
+    let back = h4_core::Params::from_json(&json).expect("parse");
+    assert_eq!(back, h4_core::Params::default());
+    let path = temp_dir("params").join("p.json");
+    std::fs::write(
+        &path,
+        json.replace("\"payload_kg\": 0.0", "\"payload_kg\": 0.2"),
+    )
+    .unwrap();
+    let o = h4(&["--params", path.to_str().unwrap(), "params"]);
+    assert!(stdout(&o).contains("\"payload_kg\": 0.2"), "{}", stdout(&o));
+}
+
+#[test]
+fn ik_and_fk_agree_at_home() {
+    let o = h4(&["ik", "0", "0", "-0.52", "0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("36.31"), "{}", stdout(&o));
+    let o = h4(&["fk", "36.3118", "36.3118", "36.3118", "36.3118"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("-0.5200"), "{}", stdout(&o));
+}
+
+#[test]
+fn bad_input_gives_one_clear_line() {
+    assert_one_line_error(&h4(&["ik", "0", "0", "-1.2", "0"]), "leg 1 cannot reach");
+    assert_one_line_error(&h4(&["run", "--kp", "abc"]), "--kp");
+    assert_one_line_error(&h4(&["run", "--cycle-time", "0"]), "cycle time");
+    assert_one_line_error(&h4(&["run", "--kv", "-1"]), "kv");
+    assert_one_line_error(&h4(&["fk", "0", "0", "0"]), "T4_DEG");
+    assert_one_line_error(
+        &h4(&["--params", "/nonexistent/p.json", "params"]),
+        "cannot read",
+    );
+    let bad = temp_dir("bad").join("bad.json");
+    std::fs::write(&bad, r#"{"inertia": {"central_bar_mass_kg": -0.4}}"#).unwrap();
+    assert_one_line_error(
+        &h4(&["--params", bad.to_str().unwrap(), "params"]),
+        "inertia.central_bar_mass_kg",
+    );
+    std::fs::write(&bad, "{ not json").unwrap();
+    assert_one_line_error(&h4(&["--params", bad.to_str().unwrap(), "run"]), "JSON");
+    assert_one_line_error(
+        &h4(&["run", "--controller", "pd", "--kp", "3000", "--kd", "0"]),
+        "unstable",
+    );
+}
+
+#[test]
+fn run_writes_a_complete_summary_and_csv() {
+    let dir = temp_dir("run");
+    let csv = dir.join("run.csv");
+    let o = h4(&[
+        "run",
+        "--controller",
+        "pd-ff",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--summary-json",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("summary JSON");
+    for (key, len) in [
+        ("max_joint_error_rad", 4),
+        ("rms_joint_error_rad", 4),
+        ("max_plate_error_m", 3),
+        ("peak_torque_nm", 4),
+    ] {
+        let arr = v[key].as_array().unwrap_or_else(|| panic!("{key} missing"));
+        assert_eq!(arr.len(), len, "{key}");
+        assert!(arr.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)));
+    }
+    for key in [
+        "saturated_fraction",
+        "peak_speed_rad_s",
+        "max_closure_error_m",
+        "simulated_s",
+        "wall_s",
+    ] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}");
+    }
+    assert!((v["simulated_s"].as_f64().unwrap() - 0.84).abs() < 1e-6);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert!(lines.next().unwrap().starts_with("t_s,theta1_rad"));
+    assert_eq!(
+        lines.count(),
+        8401,
+        "initial state plus one row per 0.1 ms step"
+    );
+}
+
+#[test]
+fn paper_writes_the_figures_and_the_table() {
+    let dir = temp_dir("paper");
+    let o = h4(&["paper", "--out", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "fig09_pd.png",
+        "fig10_pd_ff.png",
+        "fig11_dynamic.png",
+        "fig12_dynamic_049.png",
+        "fig13_torques.png",
+    ] {
+        let bytes = std::fs::read(dir.join(f)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"), "{f}");
+        assert!(bytes.len() > 20_000, "{f} looks empty");
+    }
+    let table = std::fs::read_to_string(dir.join("metrics.md")).unwrap();
+    assert_eq!(table.lines().count(), 6, "{table}");
+    assert!(table.contains("Fig. 12"));
+}
