@@ -1,4 +1,5 @@
 //! The `h4` binary end to end: output, summaries, and one-line errors with non-zero exits.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
