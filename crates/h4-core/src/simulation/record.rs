@@ -23,6 +23,8 @@ pub struct StepRecord {
     pub pose_d: PlatePose,
     /// Motors clipped at the torque limit during the step.
     pub saturated: [bool; 4],
+    /// Motors turning faster than the rated speed (23.56 rad/s by default).
+    pub over_speed: [bool; 4],
     /// Max ||B_iC_i| − M| of the plate pose (m).
     pub closure_error_m: f64,
 }

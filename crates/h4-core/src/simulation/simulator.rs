@@ -366,6 +366,11 @@ impl Simulation {
             pose: next.pose,
             pose_d: desired.plate.pose,
             saturated,
+            over_speed: next
+                .theta_dot
+                .abs()
+                .cmpgt(DVec4::splat(self.robot.params().limits.rated_speed_rad_s))
+                .into(),
             closure_error_m: closure,
         };
         self.check_runaway()
@@ -430,6 +435,7 @@ fn rest_record(state: &PlantState) -> StepRecord {
         pose: state.pose,
         pose_d: state.pose,
         saturated: [false; 4],
+        over_speed: [false; 4],
         closure_error_m: 0.0,
     }
 }
