@@ -1,31 +1,55 @@
-//! The eframe application: layout and wiring between panels, the robot and the 3D view.
+//! The eframe application: layout, and applying the UI's commands to the simulation.
 
-use crate::robot_points::RobotPoints;
-use crate::robot_scene;
-use crate::settings::Settings;
-use crate::view3d::{self, Scene};
+use glam::DVec4;
+use h4_core::{Params, PlatePose, PlateTrajectory, Robot, SingularityMeasures};
+
+use crate::command::Command;
+use crate::e2e::{Reporter, UiState, WidgetRects};
+use crate::robot_scene::{self, HEIGHT_HANDLE_OFFSET_M, HEIGHT_HANDLE_RADIUS_M, TARGET_RADIUS_M};
+use crate::runner::Runner;
+use crate::settings::{Mode, Settings};
+use crate::target::{self, KinematicState};
+use crate::ui::{self, Notice};
+use crate::view3d::{self, Handle, Scene, ViewResponse};
+use crate::{export, link};
+
+/// Minimum wall time between re-targeting moves while the target is dragged (s).
+const RETARGET_PERIOD_S: f64 = 0.1;
+/// Target positions are kept inside this box (m) so a wild drag cannot fly off.
+const TARGET_BOX_M: f64 = 0.6;
 
 /// The H4 simulator app. Settings persist; everything else is runtime state.
 #[derive(Debug)]
 pub struct H4App {
     settings: Settings,
-    /// Whether a wgpu renderer (and so the 3D view) is available.
+    /// The default-geometry robot, for kinematics and drawing.
+    robot: Option<Robot>,
+    kinematic: Option<KinematicState>,
+    runner: Runner,
+    /// Why the target cannot be reached, if it cannot.
+    target_error: Option<String>,
+    notices: Vec<Notice>,
+    commands: Vec<Command>,
+    /// A follow-target move is owed (the target moved while being dragged).
+    move_pending: bool,
+    last_move_s: f64,
     gpu: bool,
     /// Backend description shown in the status bar, e.g. "Gl · ANGLE (SwiftShader) · 4× MSAA".
     backend: String,
-    robot: RobotPoints,
+    reporter: Reporter,
 }
 
 impl H4App {
     /// Called once by eframe before the first frame.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
-        let settings = cc
+        // Dark panels frame the dark 3D view better than the light default.
+        cc.egui_ctx.set_theme(egui::Theme::Dark);
+        let stored = cc
             .storage
             .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
             .unwrap_or_default();
-        // Dark panels frame the dark 3D view better than the light default.
-        cc.egui_ctx.set_theme(egui::Theme::Dark);
-        let mut app = Self::headless(settings);
+        let mut app = Self::from_link(stored, page_link().as_deref());
+        app.reporter = Reporter::from_environment();
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
             let samples = view3d::install(render_state);
             let info = render_state.adapter.get_info();
@@ -42,54 +66,490 @@ impl H4App {
 
     /// An app without a GPU (the 3D view shows a note): for tests and headless use.
     pub fn headless(settings: Settings) -> Self {
-        Self {
+        let settings = settings.sanitized();
+        let robot = Robot::new(Params::default()).ok();
+        let kinematic = robot
+            .as_ref()
+            .and_then(|r| KinematicState::new(r, settings.target));
+        let mut app = Self {
             settings,
+            robot,
+            kinematic,
+            runner: Runner::default(),
+            target_error: None,
+            notices: Vec::new(),
+            commands: Vec::new(),
+            move_pending: false,
+            last_move_s: f64::NEG_INFINITY,
             gpu: false,
             backend: "no GPU renderer".to_owned(),
-            robot: RobotPoints::stand_in_home(),
+            reporter: Reporter::default(),
+        };
+        if app.robot.is_none() {
+            app.notices
+                .push(Notice::error("The default robot parameters are invalid."));
+        }
+        app.runner.rebuild(&app.settings, None);
+        app.refresh_target();
+        app
+    }
+
+    /// Starts from stored settings, overridden by a scenario link (the URL fragment) if any.
+    /// A link that cannot be read loads the defaults and says so.
+    pub fn from_link(stored: Settings, link: Option<&str>) -> Self {
+        let link = link
+            .map(str::trim)
+            .filter(|l| !l.trim_start_matches('#').is_empty());
+        let Some(link) = link else {
+            return Self::headless(stored);
+        };
+        match link::decode(link, &stored) {
+            Ok(settings) => Self::headless(settings),
+            Err(e) => {
+                let defaults = Settings {
+                    camera: stored.camera,
+                    ..Settings::default()
+                };
+                let mut app = Self::headless(defaults);
+                app.notices.push(Notice::error(format!(
+                    "This link could not be used ({e}); the default scenario is loaded instead."
+                )));
+                app
+            }
         }
     }
 
-    /// Current settings.
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
 
+    pub fn notices(&self) -> &[Notice] {
+        &self.notices
+    }
+
+    pub fn target_error(&self) -> Option<&str> {
+        self.target_error.as_deref()
+    }
+
+    pub fn sim_time_s(&self) -> f64 {
+        self.runner.time_s()
+    }
+
+    pub fn is_playing(&self) -> bool {
+        self.runner.playing
+    }
+
+    /// Samples held by the live plots.
+    pub fn plot_points(&self) -> usize {
+        self.runner.history.len()
+    }
+
+    /// Why the simulation stopped or could not start, if it did.
+    pub fn sim_error(&self) -> Option<&str> {
+        self.runner.error.as_deref()
+    }
+
+    /// Motor angles and plate pose of the configuration drawn now.
+    fn displayed(&self) -> Option<(DVec4, PlatePose)> {
+        if self.settings.mode.is_dynamic() {
+            let s = self.runner.sim()?.state();
+            Some((s.theta, s.pose))
+        } else {
+            let k = self.kinematic.as_ref()?;
+            Some((k.last_good.theta, k.last_good.pose))
+        }
+    }
+
+    /// Advances the simulation by this frame's wall time. Called before the UI is built, never
+    /// while painting.
+    pub fn tick(&mut self, ctx: &egui::Context) {
+        let (dt, now) = ctx.input(|i| (f64::from(i.stable_dt), i.time));
+        if self.move_pending && now - self.last_move_s >= RETARGET_PERIOD_S {
+            self.issue_move(now);
+        }
+        self.runner.frame(dt, &self.settings);
+        if self.runner.playing {
+            ctx.request_repaint();
+        }
+    }
+
     /// The whole UI; separate from [`eframe::App::ui`] so tests can drive it without a frame.
     pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
+        let mut widgets = WidgetRects::default();
+        let mut out = core::mem::take(&mut self.commands);
+        self.top_bar_ui(ui);
+        self.status_bar_ui(ui);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(290.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    let view = ui::ControlsView {
+                        playing: self.runner.playing,
+                        time_s: self.runner.time_s(),
+                        has_sim: self.runner.sim().is_some(),
+                    };
+                    let rects = ui::controls_ui(ui, &mut self.settings, view, &mut out);
+                    widgets.play = rects.play;
+                    widgets.pause = rects.pause;
+                    widgets.reset = rects.reset;
+                    ui.separator();
+                    let displayed = self.displayed();
+                    let measures = self.measures(displayed);
+                    let view = ui::TargetView {
+                        target_error: self.target_error.as_deref(),
+                        theta: displayed.map(|d| d.0),
+                        pose: displayed.map(|d| d.1),
+                        measures,
+                    };
+                    ui::target_ui(ui, &mut self.settings.target, view, &mut out);
+                });
+            });
+        if self.settings.mode.is_dynamic() {
+            self.metrics_panel_ui(ui);
+            self.plots_panel_ui(ui);
+        }
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                if let Some(err) = &self.runner.error {
+                    let notice = [Notice::error(format!(
+                        "Simulation stopped: {err}. Press Reset."
+                    ))];
+                    let mut ignored = Vec::new();
+                    ui::notices_ui(ui, &notice, &mut ignored);
+                }
+                ui::notices_ui(ui, &self.notices, &mut out);
+                let (scene, handles) = self.build_scene();
+                let response =
+                    view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
+                widgets.view3d = Some(response.rect);
+                widgets.target_handle = self.target_rect(&response);
+                let now = ui.input(|i| i.time);
+                self.handle_view(&response, now, &mut out);
+            });
+        for command in out {
+            self.apply(command, ui.ctx());
+        }
+        let (plate, _) = self
+            .displayed()
+            .map_or((PlatePose::default(), ()), |d| (d.1, ()));
+        self.reporter.frame(
+            ui.ctx(),
+            &UiState {
+                sim_time_s: self.runner.time_s(),
+                playing: self.runner.playing,
+                plot_points: self.runner.history.len(),
+                plate,
+                target: self.settings.target,
+                widgets,
+            },
+        );
+    }
+
+    fn measures(&self, displayed: Option<(DVec4, PlatePose)>) -> Option<SingularityMeasures> {
+        let (theta, pose) = displayed?;
+        let robot = self.robot.as_ref()?;
+        Some(robot.configuration(theta, &pose).singularity_measures())
+    }
+
+    fn top_bar_ui(&mut self, ui: &mut egui::Ui) {
         egui::Panel::top("top_bar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.heading("H4 simulator");
+                ui.separator();
+                ui.label(self.settings.mode.label());
                 ui.separator();
                 if ui.button("Reset view").clicked() {
                     self.settings.camera.reset();
                 }
             });
         });
+    }
+
+    fn status_bar_ui(&self, ui: &mut egui::Ui) {
         egui::Panel::bottom("status_bar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.label(egui::RichText::new(&self.backend).small().weak());
+                if self.settings.mode.is_dynamic() {
+                    ui.separator();
+                    let f = self.runner.last_frame;
+                    let cost_ms = self.runner.cost_per_sim_s * 1e3;
+                    let mut text = format!("simulation: {cost_ms:.0} ms per simulated s");
+                    if self.runner.playing && f.achieved_ratio > 0.0 && f.achieved_ratio < 0.95 {
+                        text.push_str(&format!(
+                            " · running at {:.0} % of the requested speed",
+                            f.achieved_ratio * 100.0
+                        ));
+                    }
+                    ui.label(egui::RichText::new(text).small().weak());
+                }
             });
         });
-        egui::Panel::left("controls")
+    }
+
+    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
+        let max_torque = self
+            .robot
+            .as_ref()
+            .map_or(14.0, |r| r.params().limits.max_torque_nm);
+        egui::Panel::right("metrics")
             .resizable(true)
-            .default_size(260.0)
+            .default_size(230.0)
             .show(ui, |ui| {
-                ui.label("Stand-in home pose: x = 0, y = 0, z = −0.52 m, α = 0°.");
-                ui.label("Left drag: orbit · right drag: pan · wheel: zoom · double click: reset.");
+                ui::metrics_ui(ui, &self.runner.metrics, max_torque);
             });
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE)
+    }
+
+    fn plots_panel_ui(&mut self, ui: &mut egui::Ui) {
+        let limits = self
+            .robot
+            .as_ref()
+            .map(|r| r.params().limits.clone())
+            .unwrap_or_default();
+        egui::Panel::bottom("plots")
+            .resizable(true)
+            .default_size(240.0)
             .show(ui, |ui| {
-                let mut scene = Scene::default();
-                robot_scene::add_floor(&mut scene);
-                robot_scene::add_robot(&mut scene, &self.robot);
-                view3d::view_ui(ui, &mut self.settings.camera, &scene, self.gpu);
+                ui.horizontal(|ui| {
+                    ui.checkbox(&mut self.settings.overlay_previous, "Overlay previous run");
+                    ui.add(
+                        egui::Slider::new(&mut self.settings.plot_window_s, 0.2..=20.0)
+                            .logarithmic(true)
+                            .text("window (s)"),
+                    );
+                });
+                let view = ui::PlotsView {
+                    history: &self.runner.history,
+                    previous: self
+                        .settings
+                        .overlay_previous
+                        .then_some(self.runner.previous.as_ref())
+                        .flatten(),
+                    window_s: self.settings.plot_window_s,
+                    follow: self.runner.playing,
+                    max_torque_nm: limits.max_torque_nm,
+                    rated_speed_rad_s: limits.rated_speed_rad_s,
+                };
+                ui::plots_ui(ui, view);
             });
+    }
+
+    fn build_scene(&self) -> (Scene, Vec<Handle>) {
+        let mut scene = Scene::default();
+        robot_scene::add_floor(&mut scene);
+        if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
+            robot_scene::add_robot(&mut scene, &robot.points(theta, &pose));
+        }
+        let mut handles = Vec::new();
+        if let Some(sim) = self.runner.sim() {
+            if let PlateTrajectory::Adept(cycle) = sim.trajectory() {
+                let tc = cycle.cycle_time_s();
+                let path = (0..=200).map(|k| cycle.sample(tc * f64::from(k) / 200.0).pose.position);
+                robot_scene::add_path(&mut scene, path, egui::Color32::from_rgb(230, 200, 70));
+            }
+            robot_scene::add_path(
+                &mut scene,
+                self.runner.trail.iter().copied(),
+                egui::Color32::from_rgb(80, 220, 230),
+            );
+        }
+        if self.settings.mode != Mode::Adept {
+            let t = self.settings.target;
+            robot_scene::add_target(
+                &mut scene,
+                t.position,
+                t.alpha_rad,
+                self.target_error.is_none(),
+                false,
+            );
+            let c = t.position.as_vec3();
+            handles.push(Handle {
+                center: c,
+                radius: TARGET_RADIUS_M,
+            });
+            handles.push(Handle {
+                center: c + glam::Vec3::new(0.0, 0.0, HEIGHT_HANDLE_OFFSET_M),
+                radius: HEIGHT_HANDLE_RADIUS_M,
+            });
+        }
+        (scene, handles)
+    }
+
+    /// Screen rectangle of the target sphere (for the browser test), when it is shown.
+    fn target_rect(&self, response: &ViewResponse) -> Option<egui::Rect> {
+        if self.settings.mode == Mode::Adept {
+            return None;
+        }
+        let p = self.settings.target.position.as_vec3();
+        let camera = &self.settings.camera;
+        let center = camera.project(response.rect, p)?;
+        let edge = camera.project(
+            response.rect,
+            p + glam::Vec3::new(0.0, 0.0, TARGET_RADIUS_M),
+        )?;
+        let r = (edge - center).length().max(4.0);
+        let rect = egui::Rect::from_center_size(center, egui::vec2(2.0 * r, 2.0 * r));
+        response.rect.intersects(rect).then_some(rect)
+    }
+
+    /// Turns drags and wheel turns on the target's handles into target changes.
+    fn handle_view(&mut self, response: &ViewResponse, _now: f64, out: &mut Vec<Command>) {
+        let target = &mut self.settings.target;
+        if let Some(drag) = response.drag {
+            let before = *target;
+            match drag.index {
+                0 => {
+                    if let Some(hit) = drag.ray.hit_horizontal_plane(target.position.z as f32) {
+                        target.position.x = f64::from(hit.x).clamp(-TARGET_BOX_M, TARGET_BOX_M);
+                        target.position.y = f64::from(hit.y).clamp(-TARGET_BOX_M, TARGET_BOX_M);
+                    }
+                }
+                _ => {
+                    if let Some(z) = drag.ray.closest_z_on_vertical(target.position.as_vec3()) {
+                        let z = f64::from(z) - f64::from(HEIGHT_HANDLE_OFFSET_M);
+                        target.position.z = z.clamp(-1.0, 0.0);
+                    }
+                }
+            }
+            if *target != before || drag.stopped {
+                out.push(Command::TargetChanged {
+                    settled: drag.stopped,
+                });
+            }
+        }
+        if let Some((_, scroll)) = response.handle_scroll {
+            let alpha = target.alpha_rad + f64::from(scroll) * 0.0015;
+            target.alpha_rad = alpha.clamp(-core::f64::consts::PI, core::f64::consts::PI);
+            out.push(Command::TargetChanged { settled: true });
+        }
+    }
+
+    /// Applies one command from the UI.
+    fn apply(&mut self, command: Command, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        match command {
+            Command::Play => {
+                if self.runner.sim().is_some_and(|s| s.halted().is_some()) {
+                    self.runner.reset(&self.settings);
+                }
+                self.runner.playing = self.runner.sim().is_some();
+            }
+            Command::Pause => self.runner.playing = false,
+            Command::Step => self.runner.single_step(&self.settings),
+            Command::Reset => self.runner.reset(&self.settings),
+            Command::SetMode(mode) => self.set_mode(mode, now),
+            Command::ApplySettings => self.runner.apply_settings(&self.settings),
+            Command::CycleTimeChanged => {
+                let playing = self.runner.playing;
+                self.runner.rebuild(&self.settings, None);
+                self.runner.playing = playing && self.runner.sim().is_some();
+            }
+            Command::TargetChanged { settled } => {
+                if self.settings.mode == Mode::Adept {
+                    // Moving the target takes over from the Adept cycle.
+                    self.set_mode(Mode::FollowTarget, now);
+                    return;
+                }
+                self.move_pending = true;
+                if settled
+                    || now - self.last_move_s >= RETARGET_PERIOD_S
+                    || !self.settings.mode.is_dynamic()
+                {
+                    self.issue_move(now);
+                }
+            }
+            Command::Preset(preset) => {
+                preset.apply(&mut self.settings);
+                self.runner.rebuild(&self.settings, None);
+                self.runner.playing = self.runner.sim().is_some();
+                self.refresh_target();
+            }
+            Command::CopyLink => {
+                let url = format!("{}#{}", page_base_url(), link::encode(&self.settings));
+                ctx.copy_text(url.clone());
+                self.notices
+                    .push(Notice::info(format!("Link copied: {url}")));
+            }
+            Command::ExportCsv => {
+                let csv = export::run_csv(self.runner.records());
+                let result = export::save("h4-run.csv", "text/csv", &csv);
+                self.push_result(result);
+            }
+            Command::ExportJson => {
+                let result = export::params_json(&self.settings)
+                    .and_then(|json| export::save("h4-params.json", "application/json", &json));
+                self.push_result(result);
+            }
+            Command::DismissNotice(i) => {
+                if i < self.notices.len() {
+                    self.notices.remove(i);
+                }
+            }
+        }
+    }
+
+    fn push_result(&mut self, result: Result<String, String>) {
+        self.notices.push(match result {
+            Ok(msg) => Notice::info(msg),
+            Err(e) => Notice::error(format!("Export failed: {e}")),
+        });
+    }
+
+    fn set_mode(&mut self, mode: Mode, now: f64) {
+        let from = self.displayed().map(|d| d.1);
+        self.settings.mode = mode;
+        self.runner.rebuild(&self.settings, from);
+        if mode == Mode::Kinematic {
+            if let (Some(k), Some(robot), Some(pose)) =
+                (self.kinematic.as_mut(), self.robot.as_ref(), from)
+            {
+                // Start from where the dynamic run left the plate, then go to the target.
+                k.set_target(robot, pose);
+            }
+        }
+        self.last_move_s = f64::NEG_INFINITY;
+        self.move_pending = false;
+        self.refresh_target();
+        if mode == Mode::FollowTarget && self.target_error.is_none() {
+            self.issue_move(now);
+        }
+    }
+
+    /// Sends the robot towards the current target in the current mode.
+    fn issue_move(&mut self, now: f64) {
+        self.move_pending = false;
+        self.last_move_s = now;
+        match self.settings.mode {
+            Mode::Kinematic => self.refresh_target(),
+            Mode::FollowTarget => {
+                self.target_error = self.runner.move_to(self.settings.target).err();
+            }
+            Mode::Adept => {}
+        }
+    }
+
+    /// Re-evaluates the target's reachability (and, in kinematic mode, moves the robot to it).
+    fn refresh_target(&mut self) {
+        let Some(robot) = self.robot.as_ref() else {
+            return;
+        };
+        let t = self.settings.target;
+        self.target_error = match (self.settings.mode, self.kinematic.as_mut()) {
+            (Mode::Kinematic, Some(k)) => {
+                k.set_target(robot, t);
+                k.error.clone()
+            }
+            _ => target::solve(robot, t).err(),
+        };
     }
 }
 
 impl eframe::App for H4App {
+    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+        self.tick(ctx);
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.ui_contents(ui);
     }
@@ -97,4 +557,31 @@ impl eframe::App for H4App {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.settings);
     }
+}
+
+/// The scenario link in the page URL (its fragment), if any.
+#[cfg(target_arch = "wasm32")]
+fn page_link() -> Option<String> {
+    web_sys::window()?.location().hash().ok()
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn page_link() -> Option<String> {
+    None
+}
+
+/// The page's address without fragment (links are built on it).
+#[cfg(target_arch = "wasm32")]
+fn page_base_url() -> String {
+    web_sys::window()
+        .and_then(|w| {
+            let l = w.location();
+            Some(format!("{}{}", l.origin().ok()?, l.pathname().ok()?))
+        })
+        .unwrap_or_default()
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn page_base_url() -> String {
+    String::new()
 }

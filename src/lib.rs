@@ -3,11 +3,21 @@
 //! The app crate: UI, 3D view and wiring to `h4-core`. The binaries in `main.rs` stay thin.
 
 mod app;
-mod robot_points;
+mod command;
+mod e2e;
+mod export;
+mod history;
+mod link;
+mod presets;
 mod robot_scene;
+mod runner;
 mod settings;
+mod target;
+mod ui;
 pub mod view3d;
 
 pub use app::H4App;
-pub use robot_points::RobotPoints;
+pub use link::decode as decode_link;
+pub use link::encode as encode_link;
+pub use settings::Mode;
 pub use settings::Settings;

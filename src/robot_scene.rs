@@ -3,8 +3,8 @@
 use egui::Color32;
 use glam::{DVec3, Quat, Vec3};
 
-use crate::robot_points::RobotPoints;
 use crate::view3d::Scene;
+use h4_core::RobotPoints;
 
 /// Height of the drawn floor grid (below the tool tip at the home pose).
 pub const FLOOR_Z_M: f32 = -0.66;
@@ -31,12 +31,6 @@ mod palette {
 
 fn f(p: DVec3) -> Vec3 {
     p.as_vec3()
-}
-
-/// Unit motor axis y_ai = (−sin φ_i, cos φ_i, 0) of a motor at point A_i.
-fn motor_axis(a: Vec3) -> Vec3 {
-    let azimuth = a.y.atan2(a.x);
-    Vec3::new(-azimuth.sin(), azimuth.cos(), 0.0)
 }
 
 /// Floor grid (5 cm squares, every 50 cm brighter) and base-frame axes in a floor corner.
@@ -88,8 +82,8 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
     for i in 0..4 {
         let a = f(p.motors[i]);
         let b = f(p.elbows[i]);
-        let c = f(p.plate[i]);
-        let y = motor_axis(a);
+        let c = f(p.attachments[i]);
+        let y = f(p.motor_axes[i]);
         // Motor body beside the arm, on its axis, and a bracket up to the frame.
         scene.cylinder(a + 0.03 * y, a + 0.12 * y, 0.042, palette::MOTOR);
         scene.cylinder(a + 0.12 * y, a + 0.125 * y, 0.03, palette::MOTOR_CAP);
@@ -113,15 +107,26 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
         }
     }
     // Lateral bars: C1–C2 through D1 and C3–C4 through D2.
-    scene.capsule(f(p.plate[0]), f(p.plate[1]), 0.011, palette::LATERAL);
-    scene.capsule(f(p.plate[2]), f(p.plate[3]), 0.011, palette::LATERAL);
+    scene.capsule(
+        f(p.attachments[0]),
+        f(p.attachments[1]),
+        0.011,
+        palette::LATERAL,
+    );
+    scene.capsule(
+        f(p.attachments[2]),
+        f(p.attachments[3]),
+        0.011,
+        palette::LATERAL,
+    );
     // Revolute joints (vertical axes) and the central bar.
     let up = Vec3::new(0.0, 0.0, 0.022);
     for d in p.joints.map(f) {
         scene.cylinder(d - up, d + up, 0.016, palette::REVOLUTE);
     }
-    let o = f(p.center);
-    let alpha = p.alpha_rad as f32;
+    let o = f(p.plate_centre);
+    let bar = f(p.joints[0] - p.joints[1]);
+    let alpha = bar.y.atan2(bar.x);
     scene.cuboid(
         o - Vec3::new(0.0, 0.0, 0.014),
         Vec3::new(0.095, 0.02, 0.008),
@@ -129,7 +134,7 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
         palette::CENTRAL,
     );
     // Tool: shaft down from the central bar, a disc, and a pointer showing its rotation.
-    let tool = p.tool_rad as f32;
+    let tool = p.tool_angle_rad as f32;
     let tip = o - Vec3::new(0.0, 0.0, 0.085);
     scene.cylinder(o - Vec3::new(0.0, 0.0, 0.02), tip, 0.009, palette::TOOL);
     let disc = o - Vec3::new(0.0, 0.0, 0.05);
@@ -150,4 +155,56 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
         0.05,
         palette::SHADOW,
     );
+}
+
+/// Size of the target marker and its height handle (m).
+pub const TARGET_RADIUS_M: f32 = 0.018;
+pub const HEIGHT_HANDLE_OFFSET_M: f32 = 0.07;
+pub const HEIGHT_HANDLE_RADIUS_M: f32 = 0.012;
+
+/// The target: a sphere with a direction pointer for α, a height handle above it and a drop
+/// line to the floor. Red when unreachable; brighter while hovered or dragged.
+pub fn add_target(
+    scene: &mut Scene,
+    position: DVec3,
+    alpha_rad: f64,
+    reachable: bool,
+    highlight: bool,
+) {
+    let c = f(position);
+    if !c.is_finite() {
+        return;
+    }
+    let base = if reachable {
+        Color32::from_rgb(60, 200, 110)
+    } else {
+        Color32::from_rgb(235, 55, 55)
+    };
+    let color = if highlight {
+        base.gamma_multiply(1.3)
+    } else {
+        base
+    };
+    scene.sphere(c, TARGET_RADIUS_M, color);
+    let a = alpha_rad as f32;
+    let dir = Vec3::new(a.cos(), a.sin(), 0.0);
+    scene.cylinder(c, c + 0.05 * dir, 0.004, color);
+    let handle = c + Vec3::new(0.0, 0.0, HEIGHT_HANDLE_OFFSET_M);
+    scene.cylinder(c, handle, 0.003, color);
+    scene.sphere(
+        handle,
+        HEIGHT_HANDLE_RADIUS_M,
+        Color32::from_rgb(240, 200, 60),
+    );
+    scene.segment(c, Vec3::new(c.x, c.y, FLOOR_Z_M), color.gamma_multiply(0.6));
+}
+
+/// A path through base-frame points (e.g. the Adept cycle or the plate's trail).
+pub fn add_path(scene: &mut Scene, points: impl IntoIterator<Item = DVec3>, color: Color32) {
+    let pts: Vec<Vec3> = points
+        .into_iter()
+        .map(f)
+        .filter(|p| p.is_finite())
+        .collect();
+    scene.line_strip(pts, color);
 }

@@ -1,10 +1,123 @@
-//! Settings that persist across reloads (eframe storage) as one serde struct.
+//! Settings that persist across reloads (eframe storage) and travel in links: one serde struct.
+
+use glam::DVec3;
+use h4_core::{ControllerKind, Gains, PlatePose};
 
 use crate::view3d::OrbitCamera;
 
+/// Allowed Adept cycle times (s).
+pub const CYCLE_TIME_RANGE_S: core::ops::RangeInclusive<f64> = 0.3..=1.5;
+/// Playback speed, from slow motion to real time.
+pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
+/// Payload added to the central bar (kg).
+pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
+
+/// What drives the robot.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Mode {
+    /// The robot follows the target at once through inverse kinematics (no dynamics).
+    Kinematic,
+    /// Controller and plant follow the target through point-to-point moves.
+    FollowTarget,
+    /// Controller and plant follow the Adept cycle.
+    #[default]
+    Adept,
+}
+
+impl Mode {
+    pub const ALL: [Self; 3] = [Self::Kinematic, Self::FollowTarget, Self::Adept];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Kinematic => "Kinematic (IK)",
+            Self::FollowTarget => "Dynamic: follow target",
+            Self::Adept => "Dynamic: Adept cycle",
+        }
+    }
+
+    /// Short name used in links.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Kinematic => "kinematic",
+            Self::FollowTarget => "follow",
+            Self::Adept => "adept",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether a simulation (controller + plant) runs in this mode.
+    pub fn is_dynamic(self) -> bool {
+        !matches!(self, Self::Kinematic)
+    }
+}
+
 /// Everything the user chose that should survive a reload.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct Settings {
     pub camera: OrbitCamera,
+    pub mode: Mode,
+    pub controller: ControllerKind,
+    pub gains: Gains,
+    /// Clip motor torques at ±14 N·m.
+    pub saturation: bool,
+    pub payload_kg: f64,
+    pub cycle_time_s: f64,
+    /// Simulated seconds per wall-clock second.
+    pub playback_speed: f64,
+    /// Repeat the Adept cycle; when off, playback pauses at the end of a cycle.
+    pub looping: bool,
+    /// Target pose of the plate (kinematic and follow-target modes).
+    pub target: PlatePose,
+    /// Draw the previous run faded behind the current one in the plots.
+    pub overlay_previous: bool,
+    /// Width of the plots' time window (s).
+    pub plot_window_s: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            camera: OrbitCamera::default(),
+            mode: Mode::default(),
+            controller: ControllerKind::Dynamic,
+            gains: Gains::PAPER,
+            saturation: true,
+            payload_kg: 0.0,
+            cycle_time_s: 0.84,
+            playback_speed: 0.25,
+            looping: true,
+            target: PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 0.0),
+            overlay_previous: true,
+            plot_window_s: 2.0,
+        }
+    }
+}
+
+impl Settings {
+    /// Pulls out-of-range or non-finite values back to something usable (old storage, edits).
+    pub fn sanitized(mut self) -> Self {
+        let d = Self::default();
+        let clamp = |v: f64, r: &core::ops::RangeInclusive<f64>, fallback: f64| {
+            if v.is_finite() {
+                v.clamp(*r.start(), *r.end())
+            } else {
+                fallback
+            }
+        };
+        self.cycle_time_s = clamp(self.cycle_time_s, &CYCLE_TIME_RANGE_S, d.cycle_time_s);
+        self.playback_speed = clamp(self.playback_speed, &PLAYBACK_SPEED_RANGE, d.playback_speed);
+        self.payload_kg = clamp(self.payload_kg, &PAYLOAD_RANGE_KG, d.payload_kg);
+        self.plot_window_s = clamp(self.plot_window_s, &(0.2..=20.0), d.plot_window_s);
+        if self.gains.validate().is_err() {
+            self.gains = d.gains;
+        }
+        if !self.target.is_finite() {
+            self.target = d.target;
+        }
+        self
+    }
 }

@@ -38,16 +38,50 @@ pub fn install(render_state: &egui_wgpu::RenderState) -> u32 {
     samples
 }
 
-/// What the user did with the pointer in the view this frame, for the caller to interpret.
+/// A sphere in the scene the user can grab and drag (e.g. the target).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Handle {
+    pub center: glam::Vec3,
+    pub radius: f32,
+}
+
+/// A handle being dragged this frame.
+#[derive(Clone, Copy, Debug)]
+pub struct HandleDrag {
+    /// Index into the handles passed to [`view_ui`].
+    pub index: usize,
+    /// Ray through the pointer now.
+    pub ray: Ray,
+    /// First frame of the drag.
+    pub started: bool,
+    /// Last frame of the drag (pointer released).
+    pub stopped: bool,
+}
+
+/// What the user did in the view this frame, for the caller to interpret.
 #[derive(Clone, Copy, Debug)]
 pub struct ViewResponse {
     pub rect: egui::Rect,
-    /// Pointer ray, when the pointer is over the view.
-    pub hover_ray: Option<Ray>,
+    /// Handle under the pointer (or being dragged).
+    pub hovered_handle: Option<usize>,
+    pub drag: Option<HandleDrag>,
+    /// Wheel turned over a handle (points; the view does not zoom then).
+    pub handle_scroll: Option<(usize, f32)>,
 }
 
-/// Shows the scene filling the available space and handles orbit (left drag), pan (right or
-/// middle drag, or shift + left drag), zoom (wheel or pinch) and reset (double click).
+/// Nearest handle hit by the ray (picking is a little generous).
+fn pick(ray: &Ray, handles: &[Handle]) -> Option<usize> {
+    handles
+        .iter()
+        .enumerate()
+        .filter_map(|(i, h)| ray.hit_sphere(h.center, 1.6 * h.radius).map(|t| (i, t)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
+/// Shows the scene filling the available space. Left drag on a handle drags it; elsewhere left
+/// drag orbits, right or middle drag (or shift + left drag) pans, the wheel zooms (or turns a
+/// hovered handle), double click resets the camera.
 ///
 /// `gpu` is false when there is no wgpu renderer (e.g. headless tests): the view then shows a
 /// note instead of the scene but still handles input.
@@ -55,10 +89,45 @@ pub fn view_ui(
     ui: &mut egui::Ui,
     camera: &mut OrbitCamera,
     scene: &Scene,
+    handles: &[Handle],
     gpu: bool,
 ) -> ViewResponse {
     let (rect, response) =
         ui.allocate_exact_size(ui.available_size(), egui::Sense::click_and_drag());
+    let grab_id = response.id.with("grabbed_handle");
+    let mut grabbed: Option<usize> = ui.data(|d| d.get_temp(grab_id)).flatten();
+
+    let pointer_ray = |pos: Option<egui::Pos2>| pos.and_then(|p| camera.ray(rect, p));
+    let mut drag = None;
+    if response.drag_started_by(egui::PointerButton::Primary) && !ui.input(|i| i.modifiers.shift) {
+        let origin = ui.input(|i| i.pointer.press_origin());
+        grabbed = pointer_ray(origin).and_then(|ray| pick(&ray, handles));
+        if let Some(index) = grabbed {
+            if let Some(ray) = pointer_ray(response.interact_pointer_pos()) {
+                drag = Some(HandleDrag {
+                    index,
+                    ray,
+                    started: true,
+                    stopped: false,
+                });
+            }
+        }
+    } else if let Some(index) = grabbed {
+        if let Some(ray) = pointer_ray(response.interact_pointer_pos().or(response.hover_pos())) {
+            drag = Some(HandleDrag {
+                index,
+                ray,
+                started: false,
+                stopped: response.drag_stopped() || !response.dragged(),
+            });
+        }
+    }
+    let hovered_handle =
+        grabbed.or_else(|| pointer_ray(response.hover_pos()).and_then(|r| pick(&r, handles)));
+    if response.drag_stopped() || !response.dragged() {
+        grabbed = None;
+    }
+    ui.data_mut(|d| d.insert_temp(grab_id, grabbed));
 
     let shift = ui.input(|i| i.modifiers.shift);
     let pan = response.dragged_by(egui::PointerButton::Secondary)
@@ -66,18 +135,20 @@ pub fn view_ui(
         || (shift && response.dragged_by(egui::PointerButton::Primary));
     if pan {
         camera.pan(response.drag_delta(), rect);
-    } else if response.dragged_by(egui::PointerButton::Primary) {
+    } else if response.dragged_by(egui::PointerButton::Primary) && drag.is_none() {
         camera.orbit(response.drag_delta());
     }
+    let mut handle_scroll = None;
     if response.hovered() {
         let (scroll, pinch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
-        camera.zoom(pinch * (scroll * 0.0012).exp());
+        match hovered_handle {
+            Some(index) if scroll != 0.0 => handle_scroll = Some((index, scroll)),
+            _ => camera.zoom(pinch * (scroll * 0.0012).exp()),
+        }
     }
-    if response.double_clicked() {
+    if response.double_clicked() && hovered_handle.is_none() {
         camera.reset();
     }
-
-    let hover_ray = response.hover_pos().and_then(|pos| camera.ray(rect, pos));
 
     if gpu {
         let ppp = ui.ctx().pixels_per_point();
@@ -108,5 +179,10 @@ pub fn view_ui(
         );
     }
 
-    ViewResponse { rect, hover_ray }
+    ViewResponse {
+        rect,
+        hovered_handle,
+        drag,
+        handle_scroll,
+    }
 }

@@ -1,0 +1,26 @@
+//! What the UI asks for during a frame; applied after the frame by the app.
+
+use crate::presets::Preset;
+use crate::settings::Mode;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Command {
+    Play,
+    Pause,
+    Step,
+    Reset,
+    SetMode(Mode),
+    /// Controller, gains, saturation or payload changed: applied to the running simulation.
+    ApplySettings,
+    /// The cycle time changed: the Adept run restarts.
+    CycleTimeChanged,
+    /// The target moved (typed or dragged); `settled` when the user let go.
+    TargetChanged {
+        settled: bool,
+    },
+    Preset(Preset),
+    CopyLink,
+    ExportCsv,
+    ExportJson,
+    DismissNotice(usize),
+}

@@ -1,0 +1,107 @@
+//! The browser test's view of the app: with `?e2e=1` in the URL, the app logs its state and the
+//! screen rectangles of the widgets the test clicks, as `H4_UI {json}` lines
+//! (protocol described in `tests/e2e/app.spec.mjs`).
+
+use egui::Rect;
+use h4_core::PlatePose;
+
+/// Seconds between state lines.
+const PERIOD_S: f64 = 0.25;
+
+/// Rectangles of the widgets a test needs this frame (egui points = CSS pixels).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct WidgetRects {
+    pub play: Option<Rect>,
+    pub pause: Option<Rect>,
+    pub reset: Option<Rect>,
+    pub target_handle: Option<Rect>,
+    pub view3d: Option<Rect>,
+}
+
+/// What the app reports each line.
+#[derive(Clone, Copy, Debug)]
+pub struct UiState {
+    pub sim_time_s: f64,
+    pub playing: bool,
+    pub plot_points: usize,
+    pub plate: PlatePose,
+    pub target: PlatePose,
+    pub widgets: WidgetRects,
+}
+
+/// Emits the state lines when enabled.
+#[derive(Debug, Default)]
+pub struct Reporter {
+    enabled: bool,
+    frames: u64,
+    last_report_s: f64,
+}
+
+fn rect_json(r: Rect) -> serde_json::Value {
+    serde_json::json!([r.min.x, r.min.y, r.width(), r.height()])
+}
+
+fn pose_json(p: &PlatePose) -> serde_json::Value {
+    let v = [p.position.x, p.position.y, p.position.z, p.alpha_rad];
+    serde_json::json!(v.map(|x| if x.is_finite() { x } else { 0.0 }))
+}
+
+impl Reporter {
+    /// Enabled by `e2e=1` in the page's query string (never natively).
+    pub fn from_environment() -> Self {
+        Self {
+            enabled: query_has_e2e(),
+            ..Self::default()
+        }
+    }
+
+    /// Call once per painted frame.
+    pub fn frame(&mut self, ctx: &egui::Context, state: &UiState) {
+        if !self.enabled {
+            return;
+        }
+        self.frames += 1;
+        let now = ctx.input(|i| i.time);
+        ctx.request_repaint_after(web_time::Duration::from_secs_f64(PERIOD_S));
+        if self.frames > 1 && now - self.last_report_s < PERIOD_S {
+            return;
+        }
+        self.last_report_s = now;
+        let w = &state.widgets;
+        let mut widgets = serde_json::Map::new();
+        for (name, rect) in [
+            ("play", w.play),
+            ("pause", w.pause),
+            ("reset", w.reset),
+            ("target_handle", w.target_handle),
+            ("view3d", w.view3d),
+        ] {
+            if let Some(r) = rect {
+                widgets.insert(name.to_owned(), rect_json(r));
+            }
+        }
+        let json = serde_json::json!({
+            "v": 1,
+            "frame": self.frames,
+            "sim_time_s": state.sim_time_s,
+            "playing": state.playing,
+            "plot_points": state.plot_points,
+            "plate": pose_json(&state.plate),
+            "target": pose_json(&state.target),
+            "widgets": widgets,
+        });
+        log::info!("H4_UI {json}");
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+fn query_has_e2e() -> bool {
+    web_sys::window()
+        .and_then(|w| w.location().search().ok())
+        .is_some_and(|q| q.trim_start_matches('?').split('&').any(|kv| kv == "e2e=1"))
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn query_has_e2e() -> bool {
+    false
+}

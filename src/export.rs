@@ -1,0 +1,70 @@
+//! Saving the last run (CSV) and the parameters (JSON): a download in the browser, a file in
+//! the working directory natively.
+
+use h4_core::StepRecord;
+
+use crate::runner::params_and_config;
+use crate::settings::Settings;
+
+/// CSV of the recorded steps, with the core's header.
+pub fn run_csv(records: &[StepRecord]) -> String {
+    let mut out = String::with_capacity(64 + records.len() * 400);
+    out.push_str(StepRecord::CSV_HEADER);
+    out.push('\n');
+    for r in records {
+        out.push_str(&r.csv_row());
+        out.push('\n');
+    }
+    out
+}
+
+/// JSON of the robot parameters and simulator configuration in use, plus the app settings.
+pub fn params_json(s: &Settings) -> Result<String, String> {
+    let (params, config) = params_and_config(s);
+    let doc = serde_json::json!({
+        "params": params,
+        "config": config,
+        "settings": s,
+    });
+    serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())
+}
+
+/// Offers `contents` to the user under `file_name`. Returns what happened, for a notice.
+pub fn save(file_name: &str, mime: &str, contents: &str) -> Result<String, String> {
+    save_impl(file_name, mime, contents)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn save_impl(file_name: &str, _mime: &str, contents: &str) -> Result<String, String> {
+    let path = std::env::current_dir()
+        .map_err(|e| e.to_string())?
+        .join(file_name);
+    std::fs::write(&path, contents)
+        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
+    Ok(format!("Saved {}", path.display()))
+}
+
+#[cfg(target_arch = "wasm32")]
+fn save_impl(file_name: &str, mime: &str, contents: &str) -> Result<String, String> {
+    use wasm_bindgen::JsCast as _;
+    let js_err = |e: wasm_bindgen::JsValue| format!("{e:?}");
+    let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(contents));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_str_sequence_and_options(&parts, &options).map_err(js_err)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js_err)?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document")?;
+    let anchor = document
+        .create_element("a")
+        .map_err(js_err)?
+        .dyn_into::<web_sys::HtmlAnchorElement>()
+        .map_err(|_| "not an anchor".to_owned())?;
+    anchor.set_href(&url);
+    anchor.set_download(file_name);
+    anchor.click();
+    web_sys::Url::revoke_object_url(&url).map_err(js_err)?;
+    Ok(format!("Downloaded {file_name}"))
+}

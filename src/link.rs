@@ -1,0 +1,179 @@
+//! Scenario links: the settings that define a run, encoded in the URL fragment.
+//!
+//! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0`.
+//! Every key is optional except `v`; a link with an unknown key, a bad number or an
+//! out-of-range value is rejected as a whole, so a half-read scenario never runs.
+
+use h4_core::ControllerKind;
+
+use crate::settings::{Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE};
+
+/// Version written into links; older or newer links are refused with a notice.
+pub const LINK_VERSION: u32 = 1;
+
+/// Why a link could not be used.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum LinkError {
+    /// No `v=` key, or a version this build does not read.
+    Version(String),
+    /// A `key=value` pair that is unknown or malformed.
+    Field { key: String, reason: String },
+}
+
+impl core::fmt::Display for LinkError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Version(v) if v.is_empty() => write!(f, "the link has no version (v=…)"),
+            Self::Version(v) => write!(
+                f,
+                "the link is for version {v}, this app reads version {LINK_VERSION}"
+            ),
+            Self::Field { key, reason } => write!(f, "'{key}' {reason}"),
+        }
+    }
+}
+
+/// Encodes the scenario part of the settings (not the camera or plot layout).
+pub fn encode(s: &Settings) -> String {
+    let t = &s.target;
+    format!(
+        "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}",
+        s.mode.name(),
+        s.controller.name(),
+        s.gains.kp_per_s,
+        s.gains.kd,
+        s.gains.kv_nm_per_rad_s,
+        s.gains.sample_period_s * 1e3,
+        u8::from(s.saturation),
+        s.payload_kg,
+        s.cycle_time_s,
+        s.playback_speed,
+        u8::from(s.looping),
+        t.position.x,
+        t.position.y,
+        t.position.z,
+        t.alpha_rad.to_degrees(),
+    )
+}
+
+fn field(key: &str, reason: impl Into<String>) -> LinkError {
+    LinkError::Field {
+        key: key.to_owned(),
+        reason: reason.into(),
+    }
+}
+
+fn number(key: &str, value: &str) -> Result<f64, LinkError> {
+    match value.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(field(key, format!("is not a number: '{value}'"))),
+    }
+}
+
+fn in_range(
+    key: &str,
+    value: &str,
+    range: &core::ops::RangeInclusive<f64>,
+) -> Result<f64, LinkError> {
+    let v = number(key, value)?;
+    if range.contains(&v) {
+        Ok(v)
+    } else {
+        Err(field(
+            key,
+            format!("must be in [{}, {}], got {v}", range.start(), range.end()),
+        ))
+    }
+}
+
+fn flag(key: &str, value: &str) -> Result<bool, LinkError> {
+    match value {
+        "1" | "true" => Ok(true),
+        "0" | "false" => Ok(false),
+        _ => Err(field(key, format!("must be 0 or 1, got '{value}'"))),
+    }
+}
+
+/// Applies a link (the URL fragment, with or without `#`) on top of `base`.
+pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
+    let link = link.trim().trim_start_matches('#');
+    let mut s = base.clone();
+    let mut version = None;
+    for pair in link.split('&').filter(|p| !p.is_empty()) {
+        let Some((key, value)) = pair.split_once('=') else {
+            return Err(field(pair, "has no value"));
+        };
+        match key {
+            "v" => version = Some(value.to_owned()),
+            "mode" => {
+                s.mode = Mode::from_name(value)
+                    .ok_or_else(|| field(key, format!("is not a mode: '{value}'")))?;
+            }
+            "ctrl" => {
+                s.controller = ControllerKind::from_name(value)
+                    .ok_or_else(|| field(key, format!("is not a controller: '{value}'")))?;
+            }
+            "kp" => s.gains.kp_per_s = in_range(key, value, &(0.0..=10_000.0))?,
+            "kd" => s.gains.kd = in_range(key, value, &(0.0..=1_000.0))?,
+            "kv" => s.gains.kv_nm_per_rad_s = in_range(key, value, &(0.001..=10_000.0))?,
+            "dt_ms" => s.gains.sample_period_s = in_range(key, value, &(0.1..=20.0))? * 1e-3,
+            "sat" => s.saturation = flag(key, value)?,
+            "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
+            "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,
+            "speed" => s.playback_speed = in_range(key, value, &PLAYBACK_SPEED_RANGE)?,
+            "loop" => s.looping = flag(key, value)?,
+            "x" => s.target.position.x = in_range(key, value, &(-1.0..=1.0))?,
+            "y" => s.target.position.y = in_range(key, value, &(-1.0..=1.0))?,
+            "z" => s.target.position.z = in_range(key, value, &(-1.5..=0.5))?,
+            "alpha_deg" => {
+                s.target.alpha_rad = in_range(key, value, &(-180.0..=180.0))?.to_radians()
+            }
+            _ => return Err(field(key, "is not a known setting")),
+        }
+    }
+    match version.as_deref() {
+        Some(v) if v == LINK_VERSION.to_string() => Ok(s),
+        other => Err(LinkError::Version(other.unwrap_or_default().to_owned())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_keeps_the_scenario() {
+        let mut s = Settings::default();
+        s.mode = Mode::FollowTarget;
+        s.controller = ControllerKind::Pd;
+        s.gains.kp_per_s = 55.5;
+        s.cycle_time_s = 0.49;
+        s.saturation = false;
+        s.target.position.x = 0.05;
+        s.target.alpha_rad = 0.3;
+        let Ok(back) = decode(&encode(&s), &Settings::default()) else {
+            panic!("own link must decode");
+        };
+        assert_eq!(back.mode, s.mode);
+        assert_eq!(back.controller, s.controller);
+        assert_eq!(back.gains, s.gains);
+        assert_eq!(back.cycle_time_s, s.cycle_time_s);
+        assert!((back.target.alpha_rad - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_links_are_refused_whole() {
+        let d = Settings::default();
+        for bad in [
+            "v=1&kp=abc",
+            "v=1&tc_s=5",
+            "v=1&what=1",
+            "kp=10",
+            "v=7&kp=10",
+            "v=1&sat=yes",
+            "v=1&kp",
+        ] {
+            assert!(decode(bad, &d).is_err(), "accepted {bad}");
+        }
+    }
+}

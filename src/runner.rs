@@ -1,0 +1,298 @@
+//! Runs the simulation for the UI: fixed plant steps advanced from wall-clock time at the chosen
+//! playback speed, with a cap on the work done per frame, feeding plots, metrics and the trail.
+
+use std::collections::VecDeque;
+
+use glam::DVec3;
+use h4_core::{
+    AdeptCycle, Metrics, Params, PlatePose, PlateTrajectory, SimConfig, Simulation, StepRecord,
+};
+
+use crate::history::History;
+use crate::settings::{Mode, Settings};
+
+/// Longest wall-clock gap one frame may turn into simulation (a tab that wakes does not try to
+/// catch up minutes at once).
+const MAX_FRAME_DT_S: f64 = 0.1;
+/// Wall-clock budget for stepping per frame; beyond it the simulation runs slower than asked.
+const STEP_BUDGET_S: f64 = 0.012;
+/// Simulated time kept for the plots and for export.
+const HISTORY_AGE_S: f64 = 30.0;
+const PLOT_SAMPLE_S: f64 = 0.002;
+const EXPORT_SAMPLE_S: f64 = 0.001;
+const EXPORT_MAX_RECORDS: usize = 30_000;
+const TRAIL_SAMPLE_S: f64 = 0.005;
+const TRAIL_LEN: usize = 400;
+/// Simulated time advanced by the Step button.
+pub const STEP_DURATION_S: f64 = 0.01;
+
+/// Parameters and simulator configuration for the current settings.
+pub fn params_and_config(s: &Settings) -> (Params, SimConfig) {
+    let mut params = Params::default();
+    params.inertia.payload_kg = s.payload_kg;
+    params.gains = s.gains;
+    let config = SimConfig {
+        controller: s.controller,
+        gains: s.gains,
+        saturation: s.saturation,
+        ..SimConfig::default()
+    };
+    (params, config)
+}
+
+/// Metrics of the cycle (or move) in progress and of the last complete one.
+#[derive(Clone, Debug, Default)]
+pub struct CycleMetrics {
+    pub current: Metrics,
+    pub last: Option<Metrics>,
+    /// Complete cycles so far.
+    pub completed: u64,
+}
+
+/// How the last frame went, for the status line.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameStats {
+    /// Plant steps taken.
+    pub steps: usize,
+    /// Wall-clock time spent stepping (s).
+    pub step_cost_s: f64,
+    /// Simulated time advanced over requested (1 when keeping up).
+    pub achieved_ratio: f64,
+}
+
+/// The live simulation and everything recorded from it.
+#[derive(Debug)]
+pub struct Runner {
+    sim: Option<Simulation>,
+    /// Why there is no simulation or why it stopped: shown to the user.
+    pub error: Option<String>,
+    pub playing: bool,
+    pub history: History,
+    pub previous: Option<History>,
+    pub metrics: CycleMetrics,
+    pub trail: VecDeque<DVec3>,
+    records: Vec<StepRecord>,
+    pub last_frame: FrameStats,
+    /// Wall-clock cost per simulated second, smoothed (s/s).
+    pub cost_per_sim_s: f64,
+    last_trail_t_s: f64,
+    last_export_t_s: f64,
+    /// Simulated time owed to the next frame (less than one plant step).
+    owed_s: f64,
+}
+
+impl Default for Runner {
+    fn default() -> Self {
+        Self {
+            sim: None,
+            error: None,
+            playing: false,
+            history: History::new(PLOT_SAMPLE_S, HISTORY_AGE_S),
+            previous: None,
+            metrics: CycleMetrics::default(),
+            trail: VecDeque::new(),
+            records: Vec::new(),
+            last_frame: FrameStats::default(),
+            cost_per_sim_s: 0.0,
+            last_trail_t_s: f64::NEG_INFINITY,
+            last_export_t_s: f64::NEG_INFINITY,
+            owed_s: 0.0,
+        }
+    }
+}
+
+impl Runner {
+    pub fn sim(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, Simulation::time_s)
+    }
+
+    /// Records kept for export (every millisecond of simulated time).
+    pub fn records(&self) -> &[StepRecord] {
+        &self.records
+    }
+
+    /// Starts a fresh run for the settings' mode. The previous run's plots become the overlay.
+    /// `from` is where a follow-target run starts and holds (the robot's current pose); the
+    /// caller then sends it to the target with [`Self::move_to`].
+    pub fn rebuild(&mut self, s: &Settings, from: Option<PlatePose>) {
+        self.archive_run();
+        self.sim = None;
+        self.error = None;
+        if !s.mode.is_dynamic() {
+            self.playing = false;
+            return;
+        }
+        let (params, config) = params_and_config(s);
+        let trajectory = match s.mode {
+            Mode::Adept => match AdeptCycle::new(s.cycle_time_s) {
+                Ok(cycle) => PlateTrajectory::Adept(cycle),
+                Err(e) => {
+                    self.error = Some(format!("Adept cycle: {e}"));
+                    return;
+                }
+            },
+            _ => PlateTrajectory::Hold(from.unwrap_or(s.target)),
+        };
+        match Simulation::new(params, config, trajectory) {
+            Ok(sim) => self.sim = Some(sim),
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// Moves the current plots to the overlay and clears everything recorded.
+    fn archive_run(&mut self) {
+        let fresh = History::new(PLOT_SAMPLE_S, HISTORY_AGE_S);
+        let old = core::mem::replace(&mut self.history, fresh);
+        if !old.is_empty() {
+            self.previous = Some(old);
+        }
+        self.metrics = CycleMetrics::default();
+        self.trail.clear();
+        self.records.clear();
+        self.last_trail_t_s = f64::NEG_INFINITY;
+        self.last_export_t_s = f64::NEG_INFINITY;
+        self.owed_s = 0.0;
+    }
+
+    /// Back to rest at the start of the run.
+    pub fn reset(&mut self, s: &Settings) {
+        let from = self.sim.as_ref().map(|sim| sim.trajectory().start());
+        self.rebuild(s, from);
+    }
+
+    /// Sends the plate to `target` (follow-target mode). Returns the reason when it cannot.
+    pub fn move_to(&mut self, target: PlatePose) -> Result<(), String> {
+        let Some(sim) = self.sim.as_mut() else {
+            return Err("no simulation is running".to_owned());
+        };
+        sim.move_to(target).map_err(|e| e.to_string())?;
+        self.metrics.current = Metrics::default();
+        self.playing = true;
+        Ok(())
+    }
+
+    /// Applies controller, gains, saturation and payload to the running simulation.
+    pub fn apply_settings(&mut self, s: &Settings) {
+        let Some(sim) = self.sim.as_mut() else {
+            return;
+        };
+        let (params, config) = params_and_config(s);
+        let result = sim.set_config(config).and_then(|()| sim.set_params(params));
+        if let Err(e) = result {
+            self.error = Some(e.to_string());
+            self.playing = false;
+        }
+    }
+
+    /// Advances by a frame's wall-clock time (when playing).
+    pub fn frame(&mut self, wall_dt_s: f64, s: &Settings) {
+        self.last_frame = FrameStats::default();
+        if !self.playing {
+            return;
+        }
+        let wall = if wall_dt_s.is_finite() {
+            wall_dt_s.clamp(0.0, MAX_FRAME_DT_S)
+        } else {
+            0.0
+        };
+        let want = wall * s.playback_speed + self.owed_s;
+        let done = self.advance(want, s, Some(STEP_BUDGET_S));
+        // Only carry over rounding, not a deficit from running out of budget.
+        self.owed_s = (want - done).clamp(0.0, self.plant_dt_s());
+        if want > 0.0 {
+            self.last_frame.achieved_ratio = done / want;
+        }
+    }
+
+    /// One Step button press.
+    pub fn single_step(&mut self, s: &Settings) {
+        self.playing = false;
+        self.advance(STEP_DURATION_S, s, None);
+    }
+
+    fn plant_dt_s(&self) -> f64 {
+        self.sim
+            .as_ref()
+            .map_or(1e-4, |sim| sim.config().plant_dt_s)
+    }
+
+    /// Steps up to `duration_s` of simulated time; returns how much was simulated.
+    fn advance(&mut self, duration_s: f64, s: &Settings, budget_s: Option<f64>) -> f64 {
+        let Some(sim) = self.sim.as_mut() else {
+            return 0.0;
+        };
+        let start_wall = web_time::Instant::now();
+        let dt = sim.config().plant_dt_s;
+        let rated = sim.params().limits.rated_speed_rad_s;
+        let t0 = sim.time_s();
+        let end = t0 + duration_s;
+        let cycle_s = match sim.trajectory() {
+            PlateTrajectory::Adept(c) => Some(c.cycle_time_s()),
+            _ => None,
+        };
+        let mut steps = 0_usize;
+        while sim.time_s() + 0.5 * dt < end {
+            // Pause at the end of a cycle when not looping.
+            if let Some(tc) = cycle_s {
+                let before = (sim.trajectory_time_s() / tc + 1e-9).floor();
+                let after = ((sim.trajectory_time_s() + dt) / tc + 1e-9).floor();
+                if after > before {
+                    if !s.looping && steps > 0 {
+                        self.playing = false;
+                        break;
+                    }
+                    self.metrics.completed += 1;
+                    self.metrics.last = Some(core::mem::take(&mut self.metrics.current));
+                }
+            }
+            match sim.step() {
+                Ok(r) => {
+                    let r = *r;
+                    steps += 1;
+                    self.metrics.current.add(&r, dt, rated);
+                    self.history.record(&r);
+                    if r.t_s >= self.last_trail_t_s + TRAIL_SAMPLE_S {
+                        self.last_trail_t_s = r.t_s;
+                        self.trail.push_back(r.pose.position);
+                        while self.trail.len() > TRAIL_LEN {
+                            self.trail.pop_front();
+                        }
+                    }
+                    if r.t_s >= self.last_export_t_s + EXPORT_SAMPLE_S * 0.999 {
+                        self.last_export_t_s = r.t_s;
+                        self.records.push(r);
+                        if self.records.len() > 2 * EXPORT_MAX_RECORDS {
+                            let excess = self.records.len() - EXPORT_MAX_RECORDS;
+                            self.records.drain(..excess);
+                        }
+                    }
+                }
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    self.playing = false;
+                    break;
+                }
+            }
+            if steps % 64 == 0 && budget_s.is_some_and(|b| start_wall.elapsed().as_secs_f64() > b) {
+                break;
+            }
+        }
+        let simulated = sim.time_s() - t0;
+        let cost = start_wall.elapsed().as_secs_f64();
+        if simulated > 0.0 {
+            let per_s = cost / simulated;
+            self.cost_per_sim_s = if self.cost_per_sim_s > 0.0 {
+                0.9 * self.cost_per_sim_s + 0.1 * per_s
+            } else {
+                per_s
+            };
+        }
+        self.last_frame.steps = steps;
+        self.last_frame.step_cost_s = cost;
+        simulated
+    }
+}

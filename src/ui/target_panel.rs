@@ -1,0 +1,136 @@
+//! Typed target pose, its reachability, and the robot's joint angles and singularity closeness.
+
+use glam::DVec4;
+use h4_core::{PlatePose, SingularityMeasures};
+
+use crate::command::Command;
+
+/// What the panel shows about the robot now.
+#[derive(Clone, Copy, Debug)]
+pub struct TargetView<'a> {
+    /// Why the target cannot be reached, if it cannot.
+    pub target_error: Option<&'a str>,
+    /// Motor angles of the drawn configuration.
+    pub theta: Option<DVec4>,
+    pub pose: Option<PlatePose>,
+    pub measures: Option<SingularityMeasures>,
+}
+
+const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+
+/// Number in a widget, or a dash when not finite (nothing shows NaN).
+fn fmt(v: f64, decimals: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.decimals$}")
+    } else {
+        "—".to_owned()
+    }
+}
+
+pub fn target_ui(
+    ui: &mut egui::Ui,
+    target: &mut PlatePose,
+    view: TargetView<'_>,
+    out: &mut Vec<Command>,
+) {
+    ui.heading("Target");
+    let mut changed = false;
+    let mut settled = true;
+    egui::Grid::new("target_grid")
+        .num_columns(2)
+        .show(ui, |ui| {
+            let mut mm = [target.position.x, target.position.y, target.position.z].map(|v| v * 1e3);
+            for (label, v) in ["x (mm)", "y (mm)", "z (mm)"]
+                .into_iter()
+                .zip(mm.iter_mut())
+            {
+                let name = ui.label(label);
+                let r = ui
+                    .add(
+                        egui::DragValue::new(v)
+                            .speed(1.0)
+                            .fixed_decimals(1)
+                            .range(-1500.0..=1500.0),
+                    )
+                    .labelled_by(name.id);
+                changed |= r.changed();
+                settled &= !r.dragged();
+                ui.end_row();
+            }
+            let name = ui.label("α (°)");
+            let mut deg = target.alpha_rad.to_degrees();
+            let r = ui
+                .add(
+                    egui::DragValue::new(&mut deg)
+                        .speed(0.5)
+                        .fixed_decimals(1)
+                        .range(-180.0..=180.0),
+                )
+                .labelled_by(name.id);
+            changed |= r.changed();
+            settled &= !r.dragged();
+            ui.end_row();
+            if changed {
+                target.position = glam::DVec3::new(mm[0], mm[1], mm[2]) * 1e-3;
+                target.alpha_rad = deg.to_radians();
+            }
+        });
+    if changed {
+        out.push(Command::TargetChanged { settled });
+    }
+    match view.target_error {
+        Some(reason) => {
+            ui.colored_label(RED, format!("Unreachable: {reason}"));
+        }
+        None => {
+            ui.weak("Reachable.");
+        }
+    }
+    ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
+
+    ui.separator();
+    ui.heading("Robot");
+    if let Some(theta) = view.theta {
+        ui.label(format!(
+            "θ (°): {}  {}  {}  {}",
+            fmt(theta.x.to_degrees(), 1),
+            fmt(theta.y.to_degrees(), 1),
+            fmt(theta.z.to_degrees(), 1),
+            fmt(theta.w.to_degrees(), 1)
+        ));
+    }
+    if let Some(p) = view.pose {
+        ui.label(format!(
+            "plate: x {} y {} z {} mm, α {}°",
+            fmt(p.position.x * 1e3, 1),
+            fmt(p.position.y * 1e3, 1),
+            fmt(p.position.z * 1e3, 1),
+            fmt(p.alpha_rad.to_degrees(), 1)
+        ));
+    }
+    ui.label("Working mode: all elbows out (1 of 16)");
+    if let Some(m) = view.measures {
+        let serial = m.min_serial_margin();
+        // cond(A) is about 24 at home and grows without bound at the parallel singularity.
+        let parallel = (24.0 / m.cond_a).clamp(0.0, 1.0);
+        let closeness = serial.min(parallel);
+        let color = if closeness < 0.15 {
+            RED
+        } else if closeness < 0.35 {
+            egui::Color32::from_rgb(230, 180, 60)
+        } else {
+            egui::Color32::from_rgb(90, 190, 110)
+        };
+        ui.label(format!(
+            "Serial margin {}   cond(A) {}",
+            fmt(serial, 2),
+            fmt(m.cond_a, 0)
+        ))
+        .on_hover_text("Serial margin: 1 = arm and rod perpendicular, 0 = aligned (workspace edge). cond(A) grows toward the parallel singularity near α = ±90°.");
+        ui.add(
+            egui::ProgressBar::new(closeness.clamp(0.0, 1.0) as f32)
+                .fill(color)
+                .text("distance from singularity"),
+        );
+    }
+}

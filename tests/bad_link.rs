@@ -1,0 +1,46 @@
+//! A malformed or outdated scenario link loads the defaults and says so.
+
+mod support;
+
+use egui_kittest::kittest::Queryable as _;
+use h4_sim::{H4App, Settings};
+
+#[test]
+fn malformed_link_gives_defaults_and_a_notice() {
+    let mut stored = Settings::default();
+    stored.cycle_time_s = 1.2;
+    let app = H4App::from_link(stored, Some("#v=1&kp=banana&tc_s=0.49"));
+    assert_eq!(
+        app.settings().cycle_time_s,
+        Settings::default().cycle_time_s
+    );
+    assert_eq!(app.settings().gains, Settings::default().gains);
+    assert_eq!(app.notices().len(), 1);
+
+    let mut h = support::harness(app);
+    h.run_steps(2);
+    // The notice is on screen (get_by_* panics when nothing matches).
+    h.get_by_label_contains("could not be used");
+}
+
+#[test]
+fn outdated_link_is_refused_too() {
+    let app = H4App::from_link(Settings::default(), Some("#v=0&tc_s=0.49"));
+    assert_eq!(
+        app.settings().cycle_time_s,
+        Settings::default().cycle_time_s
+    );
+    assert!(app.notices()[0].text.contains("version"));
+}
+
+#[test]
+fn good_link_sets_the_scenario() {
+    let link = format!("#{}", {
+        let mut s = Settings::default();
+        s.cycle_time_s = 0.49;
+        h4_sim::encode_link(&s)
+    });
+    let app = H4App::from_link(Settings::default(), Some(&link));
+    assert_eq!(app.settings().cycle_time_s, 0.49);
+    assert!(app.notices().is_empty());
+}

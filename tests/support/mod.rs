@@ -1,0 +1,17 @@
+//! Shared harness for the app's interaction tests (no GPU: the 3D view shows a note).
+
+use egui_kittest::Harness;
+use h4_sim::H4App;
+
+/// A harness running the app's logic and UI each frame, as eframe would.
+pub fn harness(app: H4App) -> Harness<'static, H4App> {
+    Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(
+            |ui, app: &mut H4App| {
+                app.tick(ui.ctx());
+                app.ui_contents(ui);
+            },
+            app,
+        )
+}

@@ -1,0 +1,36 @@
+//! A target typed out of reach is reported, and the robot stays at the last reachable pose.
+
+mod support;
+
+use egui_kittest::kittest::Queryable as _;
+use h4_sim::{H4App, Mode, Settings};
+
+#[test]
+fn typed_unreachable_target_is_reported() {
+    let settings = Settings {
+        mode: Mode::Kinematic,
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(2);
+    assert_eq!(h.state().target_error(), None, "home is reachable");
+
+    // Click the z field (it turns into a text field with its text selected), type, Enter.
+    h.get_by_label("z (mm)").click();
+    h.run_steps(2);
+    h.get_by_label("z (mm)").type_text("-950");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+
+    let app = h.state();
+    assert!(
+        (app.settings().target.position.z + 0.95).abs() < 1e-9,
+        "typed z = {}",
+        app.settings().target.position.z
+    );
+    let Some(reason) = app.target_error() else {
+        panic!("z = −0.95 m must be unreachable");
+    };
+    assert!(reason.contains("leg"), "reason names the leg: {reason}");
+    h.get_by_label_contains("Unreachable");
+}
