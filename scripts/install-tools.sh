@@ -2,7 +2,8 @@
 # Installs what building and testing h4-sim needs, and only what is missing, so a second run
 # takes a few seconds and installs nothing. Versions: shared/design/toolchain.md.
 #
-#   bash scripts/install-tools.sh
+#   bash scripts/install-tools.sh               # everything
+#   bash scripts/install-tools.sh --no-browser  # skip Debian's chromium (enough to build and serve)
 #
 # - rustup: the wasm32-unknown-unknown target, rustfmt and clippy;
 # - cargo install: trunk 0.21.14 (--locked), wasm-bindgen-cli at the version of the
@@ -17,6 +18,13 @@ source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$H4_REPO"
 
 TRUNK_VERSION=0.21.14
+want_chromium=1
+for arg in "$@"; do
+  case "$arg" in
+    --no-browser) want_chromium=0 ;;
+    *) echo "install-tools: unknown option '$arg' (options: --no-browser)" >&2; exit 2 ;;
+  esac
+done
 log() { echo "install-tools: $*"; }
 die() { echo "install-tools: ERROR: $*" >&2; exit 1; }
 as_root() { if [ "$(id -u)" = 0 ]; then "$@"; else sudo "$@"; fi; }
@@ -61,10 +69,12 @@ if [ "$have_wb" != "wasm-bindgen $WB_VERSION" ]; then
   installed+=("wasm-bindgen-cli $WB_VERSION")
 fi
 
-# --- chromium from Debian -----------------------------------------------------------------
-if [ ! -x /usr/bin/chromium ] || ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+# --- chromium (and node/npm if ever missing) from Debian ------------------------------------
+need_chromium=0
+[ "$want_chromium" = 1 ] && [ ! -x /usr/bin/chromium ] && need_chromium=1
+if [ "$need_chromium" = 1 ] || ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   pkgs=()
-  [ -x /usr/bin/chromium ] || pkgs+=(chromium)
+  [ "$need_chromium" = 1 ] && pkgs+=(chromium)
   command -v node >/dev/null || pkgs+=(nodejs)
   command -v npm >/dev/null || pkgs+=(npm)
   log "installing Debian packages: ${pkgs[*]}"
@@ -95,7 +105,8 @@ esac
 [ "$(wasm-bindgen --version)" = "wasm-bindgen $WB_VERSION" ] || die "wasm-bindgen is not $WB_VERSION"
 node -e "import('playwright-core').catch(() => process.exit(1))" || die "playwright-core is not installed"
 
-log "trunk $TRUNK_VERSION, wasm-bindgen $WB_VERSION, $wasm_opt, $(/usr/bin/chromium --version 2>/dev/null | grep -i chromium), node $(node --version)"
+browser="$(/usr/bin/chromium --version 2>/dev/null | grep -i chromium || echo 'no chromium')"
+log "trunk $TRUNK_VERSION, wasm-bindgen $WB_VERSION, $wasm_opt, $browser, node $(node --version)"
 if [ ${#installed[@]} -eq 0 ]; then
   log "everything was already installed"
 else
