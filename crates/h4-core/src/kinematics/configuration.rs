@@ -56,6 +56,16 @@ pub struct Configuration {
 impl Robot {
     /// Evaluates positions, A and B at (θ, X). X need not satisfy the closure exactly.
     pub fn configuration(&self, theta: DVec4, pose: &PlatePose) -> Configuration {
+        self.configuration_with_trig(theta, &joint_trig(theta), pose)
+    }
+
+    /// [`Robot::configuration`] with (sin θ_i, cos θ_i) already at hand.
+    pub(crate) fn configuration_with_trig(
+        &self,
+        theta: DVec4,
+        trig: &[(f64, f64); 4],
+        pose: &PlatePose,
+    ) -> Configuration {
         let g = &self.params().geometry;
         let joint_offsets = self.joint_offsets(pose.alpha_rad);
         let legs = self.legs();
@@ -67,7 +77,7 @@ impl Robot {
         let mut b = [0.0; 4];
         for i in 0..4 {
             let leg = &legs[i];
-            let (s, c) = theta[i].sin_cos();
+            let (s, c) = trig[i];
             let arm = g.arm_length_m * (c * leg.radial_axis - DVec3::new(0.0, 0.0, s));
             let elbow = leg.motor_in_base + arm;
             let tangent = leg.motor_axis.cross(arm);
@@ -100,6 +110,11 @@ impl Robot {
             rod_length_m: g.rod_length_m,
         }
     }
+}
+
+/// (sin θ_i, cos θ_i) per motor.
+pub(crate) fn joint_trig(theta: DVec4) -> [(f64, f64); 4] {
+    theta.to_array().map(f64::sin_cos)
 }
 
 impl Configuration {

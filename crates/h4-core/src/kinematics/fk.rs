@@ -4,6 +4,7 @@
 
 use glam::DVec4;
 
+use super::configuration::joint_trig;
 use super::{Configuration, Robot, WorkingMode};
 use crate::pose::PlatePose;
 
@@ -116,7 +117,8 @@ impl Robot {
             return self.forward_configuration(theta, guess, settings);
         };
         let m = self.params().geometry.rod_length_m;
-        let elbows = self.elbows(theta);
+        let trig = joint_trig(theta);
+        let elbows = self.elbows_with_trig(&trig);
         // Chord iterations: positions only, A⁻¹ frozen; each shrinks the error by about the
         // relative change of A since `nearby` (~1e-4 within a plant step).
         let mut x = *guess;
@@ -130,7 +132,7 @@ impl Robot {
             }
             x = PlatePose::from_vec4(x.to_vec4() - (*a_inv * f) * 0.5);
         }
-        let cfg = self.configuration(theta, &x);
+        let cfg = self.configuration_with_trig(theta, &trig, &x);
         let residual = cfg.closure_errors_m().abs().max_element();
         if residual < settings.tolerance_m {
             Ok(cfg)

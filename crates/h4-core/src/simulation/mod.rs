@@ -2,6 +2,7 @@
 
 mod batch;
 mod integrator;
+mod interpolation;
 mod metrics;
 mod record;
 mod simulator;

@@ -10,7 +10,7 @@ pub struct StepRecord {
     pub t_s: f64,
     pub theta: DVec4,
     pub theta_dot: DVec4,
-    /// Desired θd(t), θ̇d(t).
+    /// Desired θd(t), θ̇d(t): exact at controller samples, Hermite-interpolated between them.
     pub theta_d: DVec4,
     pub theta_dot_d: DVec4,
     /// Motor torque applied over the step (after saturation).

@@ -4,6 +4,7 @@
 use glam::DVec4;
 
 use super::integrator::{integrate_from, Integrator, PlantState};
+use super::interpolation::JointInterpolant;
 use super::StepRecord;
 use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
 use crate::dynamics::{Plant, PlantOptions, SimplifiedModel};
@@ -89,6 +90,8 @@ pub struct Simulation {
     next_sample_s: f64,
     command: DVec4,
     torque_d: DVec4,
+    /// θd between the last controller sample and the next.
+    reference_segment: Option<JointInterpolant>,
     last: StepRecord,
     halted: Option<SimError>,
 }
@@ -126,6 +129,7 @@ impl Simulation {
             next_sample_s: 0.0,
             command: DVec4::ZERO,
             torque_d: DVec4::ZERO,
+            reference_segment: None,
             last: rest_record(&state),
             halted: None,
         };
@@ -185,6 +189,7 @@ impl Simulation {
         check_reachable(&self.robot, &trajectory, self.config.working_mode)?;
         self.trajectory = trajectory;
         self.trajectory_start_s = self.time_s;
+        self.reference_segment = None;
         Ok(())
     }
 
@@ -254,7 +259,12 @@ impl Simulation {
     fn sample_controller(&mut self) -> Result<(), SimError> {
         let gains = self.config.gains;
         let now = self.reference_at(self.time_s)?;
-        let next = self.reference_at(self.time_s + gains.sample_period_s)?;
+        let next_s = self.time_s + gains.sample_period_s;
+        let next = self.reference_at(next_s)?;
+        self.reference_segment = Some(JointInterpolant::new(
+            (self.time_s, now.theta, now.theta_dot),
+            (next_s, next.theta, next.theta_dot),
+        ));
         self.torque_d = if self.config.controller == ControllerKind::Dynamic {
             self.model
                 .torque_for_plate_motion(
@@ -352,19 +362,27 @@ impl Simulation {
         self.time_s += dt;
         self.state = next;
         self.configuration = configuration;
-        let desired = self.reference_at(self.time_s)?;
+        let pose_d = self.desired_at(self.time_s).pose;
+        let interpolated = self.reference_segment.and_then(|seg| seg.eval(self.time_s));
+        let (theta_d, theta_dot_d) = match interpolated {
+            Some(d) => d,
+            None => {
+                let exact = self.reference_at(self.time_s)?;
+                (exact.theta, exact.theta_dot)
+            }
+        };
         let closure = configuration.closure_errors_m().abs().max_element();
         self.last = StepRecord {
             t_s: self.time_s,
             theta: next.theta,
             theta_dot: next.theta_dot,
-            theta_d: desired.theta,
-            theta_dot_d: desired.theta_dot,
+            theta_d,
+            theta_dot_d,
             torque: start.torque,
             torque_d: self.torque_d,
             command,
             pose: next.pose,
-            pose_d: desired.plate.pose,
+            pose_d,
             saturated,
             over_speed: next
                 .theta_dot
