@@ -13,8 +13,6 @@ use crate::ui::{self, Notice};
 use crate::view3d::{self, Handle, Scene, ViewResponse};
 use crate::{export, link};
 
-/// Minimum wall time between re-targeting moves while the target is dragged (s).
-const RETARGET_PERIOD_S: f64 = 0.1;
 /// Target positions are kept inside this box (m) so a wild drag cannot fly off.
 const TARGET_BOX_M: f64 = 0.6;
 
@@ -30,9 +28,6 @@ pub struct H4App {
     target_error: Option<String>,
     notices: Vec<Notice>,
     commands: Vec<Command>,
-    /// A follow-target move is owed (the target moved while being dragged).
-    move_pending: bool,
-    last_move_s: f64,
     gpu: bool,
     /// Backend description shown in the status bar, e.g. "Gl · ANGLE (SwiftShader) · 4× MSAA".
     backend: String,
@@ -79,8 +74,6 @@ impl H4App {
             target_error: None,
             notices: Vec::new(),
             commands: Vec::new(),
-            move_pending: false,
-            last_move_s: f64::NEG_INFINITY,
             gpu: false,
             backend: "no GPU renderer".to_owned(),
             reporter: Reporter::default(),
@@ -163,10 +156,7 @@ impl H4App {
     /// Advances the simulation by this frame's wall time. Called before the UI is built, never
     /// while painting.
     pub fn tick(&mut self, ctx: &egui::Context) {
-        let (dt, now) = ctx.input(|i| (f64::from(i.stable_dt), i.time));
-        if self.move_pending && now - self.last_move_s >= RETARGET_PERIOD_S {
-            self.issue_move(now);
-        }
+        let dt = ctx.input(|i| f64::from(i.stable_dt));
         self.runner.frame(dt, &self.settings);
         if self.runner.playing {
             ctx.request_repaint();
@@ -225,8 +215,7 @@ impl H4App {
                     view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
                 widgets.view3d = Some(response.rect);
                 widgets.target_handle = self.target_rect(&response);
-                let now = ui.input(|i| i.time);
-                self.handle_view(&response, now, &mut out);
+                self.handle_view(&response, &mut out);
             });
         for command in out {
             self.apply(command, ui.ctx());
@@ -276,10 +265,11 @@ impl H4App {
                     let f = self.runner.last_frame;
                     let cost_ms = self.runner.cost_per_sim_s * 1e3;
                     let mut text = format!("simulation: {cost_ms:.0} ms per simulated s");
-                    if self.runner.playing && f.achieved_ratio > 0.0 && f.achieved_ratio < 0.95 {
+                    let _ = f;
+                    if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
                         text.push_str(&format!(
                             " · running at {:.0} % of the requested speed",
-                            f.achieved_ratio * 100.0
+                            ratio * 100.0
                         ));
                     }
                     ui.label(egui::RichText::new(text).small().weak());
@@ -309,7 +299,8 @@ impl H4App {
             .unwrap_or_default();
         egui::Panel::bottom("plots")
             .resizable(true)
-            .default_size(240.0)
+            .default_size(250.0)
+            .min_size(170.0)
             .show(ui, |ui| {
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut self.settings.overlay_previous, "Overlay previous run");
@@ -354,7 +345,8 @@ impl H4App {
                 egui::Color32::from_rgb(80, 220, 230),
             );
         }
-        if self.settings.mode != Mode::Adept {
+        {
+            // Shown in every mode; dragging it in the Adept mode switches to follow-target.
             let t = self.settings.target;
             robot_scene::add_target(
                 &mut scene,
@@ -378,9 +370,6 @@ impl H4App {
 
     /// Screen rectangle of the target sphere (for the browser test), when it is shown.
     fn target_rect(&self, response: &ViewResponse) -> Option<egui::Rect> {
-        if self.settings.mode == Mode::Adept {
-            return None;
-        }
         let p = self.settings.target.position.as_vec3();
         let camera = &self.settings.camera;
         let center = camera.project(response.rect, p)?;
@@ -394,7 +383,7 @@ impl H4App {
     }
 
     /// Turns drags and wheel turns on the target's handles into target changes.
-    fn handle_view(&mut self, response: &ViewResponse, _now: f64, out: &mut Vec<Command>) {
+    fn handle_view(&mut self, response: &ViewResponse, out: &mut Vec<Command>) {
         let target = &mut self.settings.target;
         if let Some(drag) = response.drag {
             let before = *target;
@@ -427,7 +416,6 @@ impl H4App {
 
     /// Applies one command from the UI.
     fn apply(&mut self, command: Command, ctx: &egui::Context) {
-        let now = ctx.input(|i| i.time);
         match command {
             Command::Play => {
                 if self.runner.sim().is_some_and(|s| s.halted().is_some()) {
@@ -438,7 +426,7 @@ impl H4App {
             Command::Pause => self.runner.playing = false,
             Command::Step => self.runner.single_step(&self.settings),
             Command::Reset => self.runner.reset(&self.settings),
-            Command::SetMode(mode) => self.set_mode(mode, now),
+            Command::SetMode(mode) => self.set_mode(mode, true),
             Command::ApplySettings => self.runner.apply_settings(&self.settings),
             Command::CycleTimeChanged => {
                 let playing = self.runner.playing;
@@ -448,15 +436,13 @@ impl H4App {
             Command::TargetChanged { settled } => {
                 if self.settings.mode == Mode::Adept {
                     // Moving the target takes over from the Adept cycle.
-                    self.set_mode(Mode::FollowTarget, now);
-                    return;
-                }
-                self.move_pending = true;
-                if settled
-                    || now - self.last_move_s >= RETARGET_PERIOD_S
-                    || !self.settings.mode.is_dynamic()
-                {
-                    self.issue_move(now);
+                    self.set_mode(Mode::FollowTarget, settled);
+                } else if settled {
+                    self.issue_move();
+                } else {
+                    // While dragging: kinematic mode follows at once; follow-target mode
+                    // waits for the release (one clean point-to-point move) but shows reach.
+                    self.refresh_target();
                 }
             }
             Command::Preset(preset) => {
@@ -496,7 +482,8 @@ impl H4App {
         });
     }
 
-    fn set_mode(&mut self, mode: Mode, now: f64) {
+    /// Switches mode, starting the new run where the robot is; `send` moves it to the target.
+    fn set_mode(&mut self, mode: Mode, send: bool) {
         let from = self.displayed().map(|d| d.1);
         self.settings.mode = mode;
         self.runner.rebuild(&self.settings, from);
@@ -508,18 +495,14 @@ impl H4App {
                 k.set_target(robot, pose);
             }
         }
-        self.last_move_s = f64::NEG_INFINITY;
-        self.move_pending = false;
         self.refresh_target();
-        if mode == Mode::FollowTarget && self.target_error.is_none() {
-            self.issue_move(now);
+        if send && mode == Mode::FollowTarget && self.target_error.is_none() {
+            self.issue_move();
         }
     }
 
     /// Sends the robot towards the current target in the current mode.
-    fn issue_move(&mut self, now: f64) {
-        self.move_pending = false;
-        self.last_move_s = now;
+    fn issue_move(&mut self) {
         match self.settings.mode {
             Mode::Kinematic => self.refresh_target(),
             Mode::FollowTarget => {

@@ -143,12 +143,14 @@ mod tests {
 
     #[test]
     fn round_trip_keeps_the_scenario() {
-        let mut s = Settings::default();
-        s.mode = Mode::FollowTarget;
-        s.controller = ControllerKind::Pd;
+        let mut s = Settings {
+            mode: Mode::FollowTarget,
+            controller: ControllerKind::Pd,
+            cycle_time_s: 0.49,
+            saturation: false,
+            ..Settings::default()
+        };
         s.gains.kp_per_s = 55.5;
-        s.cycle_time_s = 0.49;
-        s.saturation = false;
         s.target.position.x = 0.05;
         s.target.alpha_rad = 0.3;
         let Ok(back) = decode(&encode(&s), &Settings::default()) else {

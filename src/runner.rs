@@ -79,6 +79,10 @@ pub struct Runner {
     last_export_t_s: f64,
     /// Simulated time owed to the next frame (less than one plant step).
     owed_s: f64,
+    /// Simulated and requested (wall × speed) time over the current measuring window.
+    window: (f64, f64),
+    /// Simulated over requested time in the last complete window.
+    speed_ratio: Option<f64>,
 }
 
 impl Default for Runner {
@@ -97,11 +101,22 @@ impl Default for Runner {
             last_trail_t_s: f64::NEG_INFINITY,
             last_export_t_s: f64::NEG_INFINITY,
             owed_s: 0.0,
+            window: (0.0, 0.0),
+            speed_ratio: None,
         }
     }
 }
 
 impl Runner {
+    /// Achieved over requested playback speed, measured while playing.
+    pub fn speed_ratio(&self) -> Option<f64> {
+        if self.playing {
+            self.speed_ratio.filter(|r| r.is_finite())
+        } else {
+            None
+        }
+    }
+
     pub fn sim(&self) -> Option<&Simulation> {
         self.sim.as_ref()
     }
@@ -194,17 +209,27 @@ impl Runner {
         if !self.playing {
             return;
         }
-        let wall = if wall_dt_s.is_finite() {
-            wall_dt_s.clamp(0.0, MAX_FRAME_DT_S)
+        let wall_dt_s = if wall_dt_s.is_finite() {
+            wall_dt_s.max(0.0)
         } else {
             0.0
         };
-        let want = wall * s.playback_speed + self.owed_s;
+        let want = wall_dt_s.min(MAX_FRAME_DT_S) * s.playback_speed + self.owed_s;
         let done = self.advance(want, s, Some(STEP_BUDGET_S));
         // Only carry over rounding, not a deficit from running out of budget.
         self.owed_s = (want - done).clamp(0.0, self.plant_dt_s());
         if want > 0.0 {
             self.last_frame.achieved_ratio = done / want;
+        }
+        // Measured against unclamped wall time, so slow frames count too; a long gap (a hidden
+        // tab) is not a slowdown anyone watched, so it is left out.
+        if wall_dt_s < 1.0 {
+            self.window.0 += done;
+            self.window.1 += wall_dt_s * s.playback_speed;
+            if self.window.1 >= s.playback_speed {
+                self.speed_ratio = Some(self.window.0 / self.window.1);
+                self.window = (0.0, 0.0);
+            }
         }
     }
 

@@ -7,8 +7,10 @@ use h4_sim::{H4App, Settings};
 
 #[test]
 fn malformed_link_gives_defaults_and_a_notice() {
-    let mut stored = Settings::default();
-    stored.cycle_time_s = 1.2;
+    let stored = Settings {
+        cycle_time_s: 1.2,
+        ..Settings::default()
+    };
     let app = H4App::from_link(stored, Some("#v=1&kp=banana&tc_s=0.49"));
     assert_eq!(
         app.settings().cycle_time_s,
@@ -35,11 +37,11 @@ fn outdated_link_is_refused_too() {
 
 #[test]
 fn good_link_sets_the_scenario() {
-    let link = format!("#{}", {
-        let mut s = Settings::default();
-        s.cycle_time_s = 0.49;
-        h4_sim::encode_link(&s)
-    });
+    let scenario = Settings {
+        cycle_time_s: 0.49,
+        ..Settings::default()
+    };
+    let link = format!("#{}", h4_sim::encode_link(&scenario));
     let app = H4App::from_link(Settings::default(), Some(&link));
     assert_eq!(app.settings().cycle_time_s, 0.49);
     assert!(app.notices().is_empty());

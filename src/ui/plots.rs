@@ -38,7 +38,8 @@ struct Chart<'a> {
     previous: Option<&'a [Series]>,
     names: &'static [&'static str],
     colors: &'a [Color32],
-    limit: Option<(f64, &'static str)>,
+    /// Symmetric limit drawn dashed (not in the legend).
+    limit: Option<f64>,
 }
 
 pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
@@ -67,31 +68,32 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
         },
         Chart {
             id: "plot_torque",
-            title: "Motor torque",
+            title: "Motor torque, dashed ±max",
             unit: "N·m",
             current: &h.torque_nm,
             previous: p.map(|p| &p.torque_nm[..]),
             names: &["τ1", "τ2", "τ3", "τ4"],
             colors: &MOTOR_COLORS,
-            limit: Some((view.max_torque_nm, "±max torque")),
+            limit: Some(view.max_torque_nm),
         },
         Chart {
             id: "plot_speed",
-            title: "Motor speed",
+            title: "Motor speed, dashed ±rated",
             unit: "rad/s",
             current: &h.speed_rad_s,
             previous: p.map(|p| &p.speed_rad_s[..]),
             names: &["ω1", "ω2", "ω3", "ω4"],
             colors: &MOTOR_COLORS,
-            limit: Some((view.rated_speed_rad_s, "±rated speed")),
+            limit: Some(view.rated_speed_rad_s),
         },
     ];
     let latest = h.latest_t_s().unwrap_or(0.0);
     let from = (latest - view.window_s).max(0.0);
     let to = from + view.window_s;
     let width = ((ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0).max(120.0);
-    let height = (ui.available_height() - 24.0).max(80.0);
-    ui.horizontal(|ui| {
+    // Measured before the row: inside a horizontal layout the available height is one row.
+    let height = (ui.available_height() - 22.0).max(110.0);
+    ui.horizontal_top(|ui| {
         for chart in charts {
             ui.vertical(|ui| {
                 ui.set_width(width);
@@ -139,17 +141,13 @@ fn chart_ui(
                         .width(1.5),
                 );
             }
-            if let Some((limit, name)) = c.limit {
-                if limit.is_finite() {
+            if let Some(limit) = c.limit.filter(|l| l.is_finite()) {
+                for y in [limit, -limit] {
                     plot_ui.add(
-                        HLine::new(name, limit)
+                        HLine::new("", y)
                             .color(LIMIT)
-                            .style(egui_plot::LineStyle::dashed_dense()),
-                    );
-                    plot_ui.add(
-                        HLine::new(name, -limit)
-                            .color(LIMIT)
-                            .style(egui_plot::LineStyle::dashed_dense()),
+                            .style(egui_plot::LineStyle::dashed_dense())
+                            .allow_hover(false),
                     );
                 }
             }
