@@ -68,3 +68,23 @@ fn save_impl(file_name: &str, mime: &str, contents: &str) -> Result<String, Stri
     web_sys::Url::revoke_object_url(&url).map_err(js_err)?;
     Ok(format!("Downloaded {file_name}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn params_json_holds_gains_and_settings() {
+        let Ok(json) = params_json(&Settings::default()) else {
+            panic!("serialisable");
+        };
+        assert!(json.contains("kp_per_s") && json.contains("cycle_time_s"), "{json}");
+    }
+
+    #[test]
+    fn csv_has_header_and_one_line_per_record() {
+        let csv = run_csv(&[]);
+        assert_eq!(csv.lines().count(), 1);
+        assert!(csv.starts_with("t_s,"));
+    }
+}
