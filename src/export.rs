@@ -78,7 +78,10 @@ mod tests {
         let Ok(json) = params_json(&Settings::default()) else {
             panic!("serialisable");
         };
-        assert!(json.contains("kp_per_s") && json.contains("cycle_time_s"), "{json}");
+        assert!(
+            json.contains("kp_per_s") && json.contains("cycle_time_s"),
+            "{json}"
+        );
     }
 
     #[test]

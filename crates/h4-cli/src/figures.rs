@@ -40,7 +40,7 @@ pub struct Series<'a> {
 pub struct Panel<'a> {
     /// Drawn above the plot, e.g. "(a) θ1 error".
     pub title: &'a str,
-    /// Axis titles with their unit, e.g. "t [s]". A power of ten is appended when the axis needs
+    /// Axis titles with their unit, e.g. `"t [s]"`. A power of ten is appended when the axis needs
     /// one ("(×1e-4)").
     pub x_label: &'a str,
     pub y_label: &'a str,

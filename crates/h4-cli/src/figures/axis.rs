@@ -166,7 +166,7 @@ pub(super) fn format_tick(value: f64, decimals: usize) -> String {
     }
 }
 
-/// An axis title with the scale appended when there is one: "θ1 error [rad]  (×1e-4)".
+/// An axis title with the scale appended when there is one: `"θ1 error [rad]  (×1e-4)"`.
 pub(super) fn titled_with_exponent(title: &str, exponent: i32) -> String {
     if exponent == 0 {
         title.to_owned()
