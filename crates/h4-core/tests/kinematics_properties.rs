@@ -4,7 +4,7 @@
 mod common;
 
 use common::{random_rates, sample_pose, Rng};
-use h4_core::{FkSettings, Params, PlatePose, Robot};
+use h4_core::{DVec4, FkSettings, Params, PlatePose, Robot};
 
 const SAMPLES: usize = 500;
 
@@ -34,23 +34,35 @@ fn fk_of_ik_is_the_identity() {
     }
 }
 
+/// X(θ ± h·θ̇) by forward kinematics, as 4-vectors.
+fn poses_along(
+    robot: &Robot,
+    theta: DVec4,
+    rates: DVec4,
+    h: f64,
+    guess: &PlatePose,
+) -> (DVec4, DVec4) {
+    let settings = FkSettings::default();
+    let at = |th| {
+        robot
+            .forward_kinematics(th, guess, &settings)
+            .unwrap()
+            .to_vec4()
+    };
+    (at(theta + rates * h), at(theta - rates * h))
+}
+
 #[test]
 fn jacobian_matches_finite_differences() {
     let robot = Robot::new(Params::default()).unwrap();
     let mut rng = Rng::new(11);
-    let settings = FkSettings::default();
     let h = 1e-6;
     for _ in 0..SAMPLES {
         let (pose, theta) = sample_pose(&robot, &mut rng);
         let rates = random_rates(&mut rng, 1.0);
         let j = robot.configuration(theta, &pose).jacobian().unwrap();
-        let plus = robot
-            .forward_kinematics(theta + rates * h, &pose, &settings)
-            .unwrap();
-        let minus = robot
-            .forward_kinematics(theta - rates * h, &pose, &settings)
-            .unwrap();
-        let fd = (plus.to_vec4() - minus.to_vec4()) / (2.0 * h);
+        let (plus, minus) = poses_along(&robot, theta, rates, h, &pose);
+        let fd = (plus - minus) / (2.0 * h);
         let analytic = j * rates;
         let err = (fd - analytic).abs().max_element();
         assert!(
@@ -64,7 +76,6 @@ fn jacobian_matches_finite_differences() {
 fn jdot_thetadot_matches_finite_differences() {
     let robot = Robot::new(Params::default()).unwrap();
     let mut rng = Rng::new(13);
-    let settings = FkSettings::default();
     let h = 1e-4;
     for _ in 0..SAMPLES {
         let (pose, theta) = sample_pose(&robot, &mut rng);
@@ -73,13 +84,8 @@ fn jdot_thetadot_matches_finite_differences() {
         let cfg = robot.configuration(theta, &pose);
         let twist = cfg.twist(rates).unwrap();
         let analytic = cfg.twist_rate_bias(rates, twist).unwrap();
-        let plus = robot
-            .forward_kinematics(theta + rates * h, &pose, &settings)
-            .unwrap();
-        let minus = robot
-            .forward_kinematics(theta - rates * h, &pose, &settings)
-            .unwrap();
-        let fd = (plus.to_vec4() - 2.0 * pose.to_vec4() + minus.to_vec4()) / (h * h);
+        let (plus, minus) = poses_along(&robot, theta, rates, h, &pose);
+        let fd = (plus - 2.0 * pose.to_vec4() + minus) / (h * h);
         let err = (fd - analytic).abs().max_element();
         assert!(
             err < 1e-4 * (1.0 + analytic.abs().max_element()),
