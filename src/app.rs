@@ -203,11 +203,8 @@ impl H4App {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 if let Some(err) = &self.runner.error {
-                    let notice = [Notice::error(format!(
-                        "Simulation stopped: {err}. Press Reset."
-                    ))];
-                    let mut ignored = Vec::new();
-                    ui::notices_ui(ui, &notice, &mut ignored);
+                    let notice = Notice::error(format!("{}. Press Reset.", sentence(err)));
+                    ui::notice_ui(ui, &notice, false);
                 }
                 ui::notices_ui(ui, &self.notices, &mut out);
                 let (scene, handles) = self.build_scene();
@@ -540,6 +537,14 @@ impl eframe::App for H4App {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.settings);
     }
+}
+
+/// `text` with its first letter capitalised, as the start of a sentence.
+fn sentence(text: &str) -> String {
+    let mut chars = text.chars();
+    chars.next().map_or_else(String::new, |first| {
+        first.to_uppercase().chain(chars).collect()
+    })
 }
 
 /// The scenario link in the page URL (its fragment), if any.

@@ -9,6 +9,7 @@ mod target_panel;
 pub use controls::controls_ui;
 pub use controls::ControlsView;
 pub use metrics_panel::metrics_ui;
+pub use notices::notice_ui;
 pub use notices::notices_ui;
 pub use notices::Notice;
 pub use plots::plots_ui;
