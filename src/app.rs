@@ -3,6 +3,7 @@
 use glam::DVec4;
 use h4_core::{Params, PlatePose, PlateTrajectory, Robot, SingularityMeasures};
 
+use crate::clipboard::{self, CopyOutcome, PendingCopy};
 use crate::command::Command;
 use crate::e2e::{Reporter, UiState, WidgetRects};
 use crate::robot_scene::{self, HEIGHT_HANDLE_OFFSET_M, HEIGHT_HANDLE_RADIUS_M, TARGET_RADIUS_M};
@@ -32,6 +33,8 @@ pub struct H4App {
     /// Backend description shown in the status bar, e.g. "Gl · ANGLE (SwiftShader) · 4× MSAA".
     backend: String,
     reporter: Reporter,
+    /// A scenario link being copied to the clipboard (the browser answers later).
+    pending_copy: Option<(PendingCopy, String)>,
 }
 
 impl H4App {
@@ -43,7 +46,13 @@ impl H4App {
             .storage
             .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
             .unwrap_or_default();
-        let mut app = Self::from_link(stored, page_link().as_deref());
+        let link = page_link();
+        let mut app = Self::from_link(stored, link.as_deref());
+        if link.is_some_and(|l| !l.trim_start_matches('#').is_empty()) {
+            // Read once: from now on the settings persist as usual, so a reload keeps the
+            // user's changes instead of reapplying the link (or its error notice).
+            clear_page_link();
+        }
         app.reporter = Reporter::from_environment();
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
             let samples = view3d::install(render_state);
@@ -77,6 +86,7 @@ impl H4App {
             gpu: false,
             backend: "no GPU renderer".to_owned(),
             reporter: Reporter::default(),
+            pending_copy: None,
         };
         if app.robot.is_none() {
             app.notices
@@ -165,6 +175,7 @@ impl H4App {
 
     /// The whole UI; separate from [`eframe::App::ui`] so tests can drive it without a frame.
     pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
+        self.poll_copy();
         let mut widgets = WidgetRects::default();
         let mut out = core::mem::take(&mut self.commands);
         self.top_bar_ui(ui);
@@ -450,9 +461,8 @@ impl H4App {
             }
             Command::CopyLink => {
                 let url = format!("{}#{}", page_base_url(), link::encode(&self.settings));
-                ctx.copy_text(url.clone());
-                self.notices
-                    .push(Notice::info(format!("Link copied: {url}")));
+                self.pending_copy = Some((clipboard::copy(ctx, &url), url));
+                self.poll_copy();
             }
             Command::ExportCsv => {
                 let csv = export::run_csv(self.runner.records());
@@ -470,6 +480,26 @@ impl H4App {
                 }
             }
         }
+    }
+
+    /// Tells the user how a "Copy link" ended, once the clipboard has answered. The link is
+    /// always shown, selectable, so it can be copied by hand when the clipboard refused.
+    fn poll_copy(&mut self) {
+        let Some(outcome) = self.pending_copy.as_ref().and_then(|(p, _)| p.take()) else {
+            return;
+        };
+        let Some((_, url)) = self.pending_copy.take() else {
+            return;
+        };
+        // One link notice at a time: a new copy replaces the previous one.
+        self.notices.retain(|n| n.detail.is_none());
+        let text = match outcome {
+            CopyOutcome::Copied => "Scenario link copied to the clipboard:".to_owned(),
+            CopyOutcome::Failed(why) => format!(
+                "Could not copy to the clipboard ({why}). Select the link below and copy it:"
+            ),
+        };
+        self.notices.push(Notice::info(text).with_detail(url));
     }
 
     fn push_result(&mut self, result: Result<String, String>) {
@@ -557,6 +587,26 @@ fn page_link() -> Option<String> {
 fn page_link() -> Option<String> {
     None
 }
+
+/// Removes the fragment from the address bar (without reloading or adding a history entry).
+#[cfg(target_arch = "wasm32")]
+fn clear_page_link() {
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let location = window.location();
+    let url = format!(
+        "{}{}",
+        location.pathname().unwrap_or_default(),
+        location.search().unwrap_or_default()
+    );
+    if let Ok(history) = window.history() {
+        let _ = history.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&url));
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn clear_page_link() {}
 
 /// The page's address without fragment (links are built on it).
 #[cfg(target_arch = "wasm32")]

@@ -3,6 +3,7 @@
 //! The app crate: UI, 3D view and wiring to `h4-core`. The binaries in `main.rs` stay thin.
 
 mod app;
+mod clipboard;
 mod command;
 mod e2e;
 mod export;
