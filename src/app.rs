@@ -291,9 +291,12 @@ impl H4App {
             .robot
             .as_ref()
             .map_or(14.0, |r| r.params().limits.max_torque_nm);
+        // A minimum width that fits the figures, so the panel does not widen (and squeeze the
+        // plots) when the first cycle completes.
         egui::Panel::right("metrics")
             .resizable(true)
-            .default_size(230.0)
+            .default_size(240.0)
+            .min_size(240.0)
             .show(ui, |ui| {
                 ui::metrics_ui(ui, &self.runner.metrics, max_torque);
             });

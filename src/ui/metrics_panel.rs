@@ -24,7 +24,7 @@ fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
             let rms = m.rms_joint_error_rad.iter().fold(0.0_f64, |a, b| a.max(*b));
             row(
                 ui,
-                "RMS e, worst motor (mrad)",
+                "RMS e, worst (mrad)",
                 format!("{:.2}", finite(rms * 1e3)),
             );
             let plate = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
@@ -34,19 +34,19 @@ fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
                 format!("{:.2}", finite(plate * 1e3)),
             );
             let peak = m.worst_torque_nm();
-            row(
-                ui,
-                "peak torque (N·m)",
-                format!(
-                    "{:.2}{}",
-                    finite(peak),
-                    if peak > max_torque_nm {
-                        "  > limit"
-                    } else {
-                        ""
-                    }
-                ),
-            );
+            ui.label("peak torque (N·m)");
+            if peak > max_torque_nm {
+                // Red rather than extra text, so the panel keeps its width.
+                ui.label(
+                    egui::RichText::new(format!("{:.2}", finite(peak)))
+                        .monospace()
+                        .color(egui::Color32::from_rgb(240, 90, 90)),
+                )
+                .on_hover_text(format!("Above the ±{max_torque_nm:.0} N·m limit"));
+            } else {
+                ui.monospace(format!("{:.2}", finite(peak)));
+            }
+            ui.end_row();
             row(
                 ui,
                 "time saturated",
@@ -77,11 +77,15 @@ pub fn metrics_ui(ui: &mut egui::Ui, metrics: &CycleMetrics, max_torque_nm: f64)
         }
     }
     if metrics.current.steps() > 0 {
-        ui.collapsing(
-            format!("In progress ({:.2} s)", metrics.current.simulated_s),
-            |ui| {
-                metrics_grid(ui, "metrics_current", &metrics.current, max_torque_nm);
-            },
-        );
+        // A fixed id: the title changes every frame, and the open state must survive that.
+        egui::CollapsingHeader::new(format!(
+            "In progress ({:.2} s)",
+            metrics.current.simulated_s
+        ))
+        .id_salt("metrics_in_progress")
+        .default_open(metrics.last.is_none())
+        .show(ui, |ui| {
+            metrics_grid(ui, "metrics_current", &metrics.current, max_torque_nm);
+        });
     }
 }
