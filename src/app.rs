@@ -313,6 +313,9 @@ impl H4App {
             .default_size(250.0)
             .min_size(170.0)
             .show(ui, |ui| {
+                // Fill the panel: it stores the size of its contents, so contents a few points
+                // short of it would shrink it a little every frame.
+                ui.set_min_height(ui.available_height());
                 ui.horizontal(|ui| {
                     ui.checkbox(&mut self.settings.overlay_previous, "Overlay previous run");
                     ui.add(

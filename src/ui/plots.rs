@@ -2,7 +2,7 @@
 //! speeds against the rated speed. They scroll while playing; pause to pan and zoom.
 
 use egui::Color32;
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints};
+use egui_plot::{GridInput, GridMark, HLine, Line, Plot, PlotPoints};
 
 use crate::history::{History, Series};
 
@@ -92,14 +92,62 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
     let to = from + view.window_s;
     let width = ((ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0).max(120.0);
     // Measured before the row: inside a horizontal layout the available height is one row.
-    let height = (ui.available_height() - 22.0).max(110.0);
+    // Two small text rows (title, legend) sit above each chart; the charts take the rest.
+    let row = ui
+        .text_style_height(&egui::TextStyle::Small)
+        .max(ui.spacing().interact_size.y * 0.7)
+        + ui.spacing().item_spacing.y;
+    let height = (ui.available_height() - 2.0 * row - 2.0).max(80.0);
     ui.horizontal_top(|ui| {
         for chart in charts {
             ui.vertical(|ui| {
                 ui.set_width(width);
                 ui.label(egui::RichText::new(format!("{} ({})", chart.title, chart.unit)).small());
-                chart_ui(ui, &chart, from, to, view.follow, width, height);
+                let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
+                let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
+                legend_ui(ui, &chart, &mut hidden);
+                ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
+                chart_ui(
+                    ui,
+                    &chart,
+                    &hidden,
+                    from,
+                    to,
+                    view.follow,
+                    egui::vec2(width, height),
+                );
             });
+        }
+    });
+}
+
+/// The series names in their colours, above the chart (a legend inside it would hide the newest
+/// samples at the right edge). Clicking a name hides or shows its series.
+fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
+    ui.horizontal(|ui| {
+        ui.spacing_mut().item_spacing.x = 10.0;
+        for ((name, color), off) in c.names.iter().zip(c.colors).zip(hidden.iter_mut()) {
+            let color = if *off {
+                color.gamma_multiply(0.3)
+            } else {
+                *color
+            };
+            let mut text = egui::RichText::new(format!("━ {name}"))
+                .small()
+                .color(color);
+            if *off {
+                text = text.strikethrough();
+            }
+            let response = ui
+                .add(egui::Label::new(text).sense(egui::Sense::click()))
+                .on_hover_text(if *off {
+                    "Show this series"
+                } else {
+                    "Hide this series"
+                });
+            if response.clicked() {
+                *off = !*off;
+            }
         }
     });
 }
@@ -107,17 +155,17 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
 fn chart_ui(
     ui: &mut egui::Ui,
     c: &Chart<'_>,
+    hidden: &[bool; 4],
     from: f64,
     to: f64,
     follow: bool,
-    width: f32,
-    height: f32,
+    size: egui::Vec2,
 ) {
     Plot::new(c.id)
-        .width(width)
-        .height(height)
-        .legend(Legend::default())
+        .width(size.x)
+        .height(size.y)
         .allow_scroll(false)
+        .y_grid_spacer(nice_spacer)
         .x_axis_label("t (s)")
         .show(ui, |plot_ui| {
             if follow {
@@ -125,7 +173,12 @@ fn chart_ui(
                 plot_ui.set_auto_bounds(egui::Vec2b::new(false, true));
             }
             if let Some(prev) = c.previous {
-                for (series, color) in prev.iter().zip(c.colors) {
+                for ((series, color), _) in prev
+                    .iter()
+                    .zip(c.colors)
+                    .zip(hidden)
+                    .filter(|(_, off)| !**off)
+                {
                     plot_ui.line(
                         Line::new("", PlotPoints::Borrowed(series.since(from)))
                             .color(color.gamma_multiply(0.35))
@@ -134,7 +187,14 @@ fn chart_ui(
                     );
                 }
             }
-            for ((series, color), name) in c.current.iter().zip(c.colors).zip(c.names) {
+            for (((series, color), name), _) in c
+                .current
+                .iter()
+                .zip(c.colors)
+                .zip(c.names)
+                .zip(hidden)
+                .filter(|(_, off)| !**off)
+            {
                 plot_ui.line(
                     Line::new(*name, PlotPoints::Borrowed(series.since(from)))
                         .color(*color)
@@ -152,4 +212,61 @@ fn chart_ui(
                 }
             }
         });
+}
+
+/// Grid lines at 1-2-5 steps with about four to six labelled values over the visible range.
+///
+/// egui_plot's default spacer steps in powers of ten, so a short chart showing ±0.6 mrad labels
+/// only "0" (the 0.1 lines are too close to label).
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
+fn nice_spacer(input: GridInput) -> Vec<GridMark> {
+    let (min, max) = input.bounds;
+    let span = max - min;
+    if !(span.is_finite() && span > 0.0) {
+        return Vec::new();
+    }
+    let target = span / 4.0;
+    let magnitude = 10_f64.powf(target.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * magnitude)
+        .min_by(|a, b| (a / target).ln().abs().total_cmp(&(b / target).ln().abs()))
+        .unwrap_or(magnitude);
+    let minor = step / 5.0;
+    let first = (min / minor).ceil() as i64;
+    let last = (max / minor).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let value = k as f64 * minor;
+            let major = k % 5 == 0;
+            GridMark {
+                value,
+                step_size: if major { step } else { minor },
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nice_spacer_labels_a_small_range() {
+        let marks = nice_spacer(GridInput {
+            bounds: (-0.6, 0.6),
+            base_step_size: 0.01,
+        });
+        let major: Vec<f64> = marks
+            .iter()
+            .filter(|m| (m.step_size - 0.2).abs() < 1e-12)
+            .map(|m| m.value)
+            .collect();
+        assert_eq!(major.len(), 7, "{major:?}");
+        assert!(nice_spacer(GridInput {
+            bounds: (1.0, 1.0),
+            base_step_size: 0.01
+        })
+        .is_empty());
+    }
 }
