@@ -6,7 +6,10 @@
 
 use h4_core::ControllerKind;
 
-use crate::settings::{Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE};
+use crate::settings::{
+    Mode, Settings, CYCLE_TIME_RANGE_S, KD_RANGE, KP_RANGE_PER_S, KV_RANGE_NM_PER_RAD_S,
+    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, SAMPLE_PERIOD_RANGE_MS,
+};
 
 /// Version written into links; older or newer links are refused with a notice.
 pub const LINK_VERSION: u32 = 1;
@@ -113,10 +116,12 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
                 s.controller = ControllerKind::from_name(value)
                     .ok_or_else(|| field(key, format!("is not a controller: '{value}'")))?;
             }
-            "kp" => s.gains.kp_per_s = in_range(key, value, &(0.0..=10_000.0))?,
-            "kd" => s.gains.kd = in_range(key, value, &(0.0..=1_000.0))?,
-            "kv" => s.gains.kv_nm_per_rad_s = in_range(key, value, &(0.001..=10_000.0))?,
-            "dt_ms" => s.gains.sample_period_s = in_range(key, value, &(0.1..=20.0))? * 1e-3,
+            "kp" => s.gains.kp_per_s = in_range(key, value, &KP_RANGE_PER_S)?,
+            "kd" => s.gains.kd = in_range(key, value, &KD_RANGE)?,
+            "kv" => s.gains.kv_nm_per_rad_s = in_range(key, value, &KV_RANGE_NM_PER_RAD_S)?,
+            "dt_ms" => {
+                s.gains.sample_period_s = in_range(key, value, &SAMPLE_PERIOD_RANGE_MS)? * 1e-3
+            }
             "sat" => s.saturation = flag(key, value)?,
             "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
             "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,

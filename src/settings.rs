@@ -11,6 +11,12 @@ pub const CYCLE_TIME_RANGE_S: core::ops::RangeInclusive<f64> = 0.3..=1.5;
 pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
+/// Gains the UI and links accept (wide enough to make the loop unstable on purpose).
+pub const KP_RANGE_PER_S: core::ops::RangeInclusive<f64> = 0.0..=10_000.0;
+pub const KD_RANGE: core::ops::RangeInclusive<f64> = 0.0..=100.0;
+pub const KV_RANGE_NM_PER_RAD_S: core::ops::RangeInclusive<f64> = 0.1..=1_000.0;
+/// Controller sample period ΔT (ms).
+pub const SAMPLE_PERIOD_RANGE_MS: core::ops::RangeInclusive<f64> = 0.1..=20.0;
 
 /// What drives the robot.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

@@ -6,7 +6,10 @@ use h4_core::ControllerKind;
 use crate::command::Command;
 use crate::presets::Preset;
 use crate::runner::STEP_DURATION_S;
-use crate::settings::{Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE};
+use crate::settings::{
+    Mode, Settings, CYCLE_TIME_RANGE_S, KD_RANGE, KP_RANGE_PER_S, KV_RANGE_NM_PER_RAD_S,
+    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, SAMPLE_PERIOD_RANGE_MS,
+};
 
 /// Read-only run state the controls show.
 #[derive(Clone, Copy, Debug)]
@@ -116,7 +119,8 @@ pub fn controls_ui(
                 ui,
                 "Kp (1/s)",
                 egui::DragValue::new(&mut g.kp_per_s)
-                    .range(0.0..=2000.0)
+                    .update_while_editing(false)
+                    .range(KP_RANGE_PER_S)
                     .speed(1.0),
             )
             .changed();
@@ -125,7 +129,8 @@ pub fn controls_ui(
                 ui,
                 "Kd",
                 egui::DragValue::new(&mut g.kd)
-                    .range(0.0..=50.0)
+                    .update_while_editing(false)
+                    .range(KD_RANGE)
                     .speed(0.05),
             )
             .changed();
@@ -134,7 +139,8 @@ pub fn controls_ui(
                 ui,
                 "Kv (N·m·s/rad)",
                 egui::DragValue::new(&mut g.kv_nm_per_rad_s)
-                    .range(0.1..=200.0)
+                    .update_while_editing(false)
+                    .range(KV_RANGE_NM_PER_RAD_S)
                     .speed(0.1),
             )
             .changed();
@@ -144,7 +150,8 @@ pub fn controls_ui(
                 ui,
                 "ΔT (ms)",
                 egui::DragValue::new(&mut dt_ms)
-                    .range(0.1..=20.0)
+                    .update_while_editing(false)
+                    .range(SAMPLE_PERIOD_RANGE_MS)
                     .speed(0.05)
                     .fixed_decimals(2),
             )
@@ -158,6 +165,7 @@ pub fn controls_ui(
                 ui,
                 "payload (kg)",
                 egui::DragValue::new(&mut s.payload_kg)
+                    .update_while_editing(false)
                     .range(PAYLOAD_RANGE_KG)
                     .speed(0.01),
             )

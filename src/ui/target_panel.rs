@@ -48,6 +48,7 @@ pub fn target_ui(
                 let r = ui
                     .add(
                         egui::DragValue::new(v)
+                            .update_while_editing(false)
                             .speed(1.0)
                             .fixed_decimals(1)
                             .range(-1500.0..=1500.0),
@@ -62,6 +63,7 @@ pub fn target_ui(
             let r = ui
                 .add(
                     egui::DragValue::new(&mut deg)
+                        .update_while_editing(false)
                         .speed(0.5)
                         .fixed_decimals(1)
                         .range(-180.0..=180.0),
