@@ -158,11 +158,14 @@ impl Runner {
         }
     }
 
-    /// Moves the current plots to the overlay and clears everything recorded.
+    /// Moves the current plots to the overlay and clears everything recorded. A run that
+    /// diverged is not kept: its huge values would set the overlay's scale and flatten the new
+    /// run, and there is nothing in it to compare against; the older overlay stays.
     fn archive_run(&mut self) {
         let fresh = History::new(PLOT_SAMPLE_S, HISTORY_AGE_S);
         let old = core::mem::replace(&mut self.history, fresh);
-        if !old.is_empty() {
+        let diverged = self.error.is_some();
+        if !old.is_empty() && !diverged {
             self.previous = Some(old);
         }
         self.metrics = CycleMetrics::default();
