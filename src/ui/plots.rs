@@ -132,7 +132,7 @@ fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
             } else {
                 *color
             };
-            let mut text = egui::RichText::new(format!("━ {name}"))
+            let mut text = egui::RichText::new(format!("— {name}"))
                 .small()
                 .color(color);
             if *off {
