@@ -502,7 +502,8 @@ impl H4App {
         let text = match outcome {
             CopyOutcome::Copied => "Scenario link copied to the clipboard:".to_owned(),
             CopyOutcome::Failed(why) => format!(
-                "Could not copy to the clipboard ({why}). Select the link below and copy it:"
+                "Could not copy to the clipboard ({}). Select the link below and copy it:",
+                why.trim_end_matches('.')
             ),
         };
         self.notices.push(Notice::info(text).with_detail(url));
