@@ -218,3 +218,29 @@ fn singular_pose_is_reported() {
         "{edge:?}: {refused:?}"
     );
 }
+
+#[test]
+fn a_runaway_into_a_singularity_is_called_unstable() {
+    // Found in the app: Kp 5000, Kd 0 with the torque limit drifts the plate towards α = −90°
+    // before any joint error reaches the runaway threshold.
+    let mut sim = Simulation::new(
+        Params::default(),
+        SimConfig {
+            controller: ControllerKind::Dynamic,
+            gains: Gains {
+                kp_per_s: 5000.0,
+                kd: 0.0,
+                ..Gains::PAPER
+            },
+            saturation: true,
+            ..SimConfig::default()
+        },
+        PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
+    )
+    .unwrap();
+    let err = sim.advance(6.0, |r| assert!(r.theta.is_finite())).unwrap_err();
+    match err {
+        SimError::Diverged { reason, .. } => assert!(reason.contains("unstable"), "{reason}"),
+        other => panic!("unexpected {other:?}"),
+    }
+}

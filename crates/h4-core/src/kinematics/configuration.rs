@@ -139,6 +139,12 @@ impl Configuration {
         }
     }
 
+    /// |det A| / Π‖row_i(A)‖: 1 for orthogonal rows, 0 at the parallel singularity (0.08 at
+    /// home).
+    pub fn parallel_ratio(&self) -> f64 {
+        linalg::hadamard_ratio(&self.a)
+    }
+
     /// Refuses configurations too close to a singularity to be a sensible target: the motor
     /// speeds and torques needed there grow without bound.
     pub fn check_well_conditioned(&self) -> Result<(), SingularityError> {

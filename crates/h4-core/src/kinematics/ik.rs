@@ -52,7 +52,7 @@ pub enum IkError {
     #[error("the pose is not a finite number")]
     NonFinite,
     /// Eq. (2) has a negative discriminant: the rod cannot span from the arm circle to C_i.
-    #[error("leg {leg} cannot reach: the plate is {excess_m:.4} m {}", if *.too_far { "too far" } else { "too close" })]
+    #[error("leg {leg} cannot reach: the plate is {:.1} mm {}", .excess_m * 1e3, if *.too_far { "too far" } else { "too close" })]
     Unreachable {
         /// Leg number 1..=4.
         leg: usize,

@@ -21,6 +21,11 @@ const RUNAWAY_ERROR_RAD: f64 = 0.5;
 const RUNAWAY_SPEED_FACTOR: f64 = 10.0;
 /// How far past an arm stop (rad) the arm may swing before the run stops.
 const STOP_OVERTRAVEL_RAD: f64 = 0.1;
+/// The run stops when the plant comes this close to the parallel singularity (Hadamard ratio
+/// of A; 0.08 at home, 1e-3 is the limit for targets, so only a runaway gets here).
+const HALT_PARALLEL_RATIO: f64 = 2e-4;
+/// The run stops when a leg's serial margin falls below this (targets need 0.02).
+const HALT_SERIAL_MARGIN: f64 = 0.005;
 /// Points checked along a trajectory before it is accepted.
 const REACH_CHECK_SAMPLES: usize = 400;
 
@@ -357,7 +362,10 @@ impl Simulation {
         )
         .map_err(|e| SimError::Diverged {
             t_s: self.time_s + dt,
-            reason: format!("the plant could not be solved ({})", e.0),
+            reason: format!(
+                "the robot was driven into a singularity where the plate cannot be solved ({}): the loop is unstable (check the gains, ΔT and the torque limit)",
+                e.0
+            ),
         })?;
         self.time_s += dt;
         self.state = next;
@@ -400,6 +408,12 @@ impl Simulation {
         if !(r.theta.is_finite() && r.theta_dot.is_finite() && r.pose.is_finite()) {
             return fail("the state is no longer a finite number".into());
         }
+        if self.configuration.parallel_ratio() < HALT_PARALLEL_RATIO {
+            return fail(format!(
+                "the plate turned into the parallel singularity (α = {:.0}°): the loop is unstable (check the gains, ΔT and the torque limit)",
+                r.pose.alpha_rad.to_degrees()
+            ));
+        }
         let limits = &self.robot.params().limits;
         for i in 0..4 {
             let e = r.joint_error()[i];
@@ -414,6 +428,12 @@ impl Simulation {
             if w > RUNAWAY_SPEED_FACTOR * limits.rated_speed_rad_s {
                 return fail(format!(
                     "motor {} spins at {w:.0} rad/s, over {RUNAWAY_SPEED_FACTOR}× the rated speed: the loop is unstable",
+                    i + 1
+                ));
+            }
+            if self.configuration.serial_margins()[i] < HALT_SERIAL_MARGIN {
+                return fail(format!(
+                    "leg {} stretched into a serial singularity (arm and rod aligned): the loop is unstable (check the gains, ΔT and the torque limit)",
                     i + 1
                 ));
             }
