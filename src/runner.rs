@@ -13,9 +13,9 @@ use crate::settings::{Mode, Settings};
 
 /// Longest wall-clock gap one frame may turn into simulation (a tab that wakes does not try to
 /// catch up minutes at once).
-const MAX_FRAME_DT_S: f64 = 0.1;
+const MAX_FRAME_DT_S: f64 = 0.25;
 /// Wall-clock budget for stepping per frame; beyond it the simulation runs slower than asked.
-const STEP_BUDGET_S: f64 = 0.012;
+const STEP_BUDGET_S: f64 = 0.025;
 /// Simulated time kept for the plots and for export.
 const HISTORY_AGE_S: f64 = 30.0;
 const PLOT_SAMPLE_S: f64 = 0.002;

@@ -178,6 +178,17 @@ fn supports_msaa(adapter: &wgpu::Adapter, samples: u32) -> bool {
         && depth.sample_count_supported(samples)
 }
 
+/// Software rasterisers (SwiftShader, llvmpipe, lavapipe) run on the CPU, where 4× MSAA
+/// multiplies the cost of every frame; they draw without it.
+fn is_software(adapter: &wgpu::Adapter) -> bool {
+    let info = adapter.get_info();
+    let name = info.name.to_lowercase();
+    info.device_type == wgpu::DeviceType::Cpu
+        || ["swiftshader", "llvmpipe", "lavapipe", "software"]
+            .iter()
+            .any(|n| name.contains(n))
+}
+
 impl Renderer3d {
     /// Builds pipelines and static meshes. `target_format` is egui's framebuffer format.
     pub fn new(
@@ -185,7 +196,7 @@ impl Renderer3d {
         adapter: &wgpu::Adapter,
         target_format: wgpu::TextureFormat,
     ) -> Self {
-        let sample_count = if supports_msaa(adapter, WANTED_SAMPLES) {
+        let sample_count = if !is_software(adapter) && supports_msaa(adapter, WANTED_SAMPLES) {
             WANTED_SAMPLES
         } else {
             1
