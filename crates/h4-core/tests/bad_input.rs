@@ -238,7 +238,9 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
         PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
     )
     .unwrap();
-    let err = sim.advance(6.0, |r| assert!(r.theta.is_finite())).unwrap_err();
+    let err = sim
+        .advance(6.0, |r| assert!(r.theta.is_finite()))
+        .unwrap_err();
     match err {
         SimError::Diverged { reason, .. } => assert!(reason.contains("unstable"), "{reason}"),
         other => panic!("unexpected {other:?}"),
