@@ -136,23 +136,25 @@ fn unstable_gains_stop_the_run_with_a_reason() {
     }
 }
 
+/// The Adept cycle with Kp = 5000 s⁻¹ and Kd = 0: far past the stable range at ΔT = 1 ms.
+fn high_gain_adept(controller: ControllerKind, saturation: bool) -> Simulation {
+    let config = SimConfig {
+        controller,
+        gains: Gains {
+            kp_per_s: 5000.0,
+            kd: 0.0,
+            ..Gains::PAPER
+        },
+        saturation,
+        ..SimConfig::default()
+    };
+    let trajectory = PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap());
+    Simulation::new(Params::default(), config, trajectory).unwrap()
+}
+
 #[test]
 fn a_halted_simulation_keeps_reporting_its_halt() {
-    let mut sim = Simulation::new(
-        Params::default(),
-        SimConfig {
-            controller: ControllerKind::Pd,
-            gains: Gains {
-                kp_per_s: 5000.0,
-                kd: 0.0,
-                ..Gains::PAPER
-            },
-            saturation: false,
-            ..SimConfig::default()
-        },
-        PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
-    )
-    .unwrap();
+    let mut sim = high_gain_adept(ControllerKind::Pd, false);
     let err = sim
         .advance(0.84, |r| assert!(r.theta.is_finite()))
         .unwrap_err();
@@ -223,21 +225,7 @@ fn singular_pose_is_reported() {
 fn a_runaway_into_a_singularity_is_called_unstable() {
     // Found in the app: Kp 5000, Kd 0 with the torque limit drifts the plate towards α = −90°
     // before any joint error reaches the runaway threshold.
-    let mut sim = Simulation::new(
-        Params::default(),
-        SimConfig {
-            controller: ControllerKind::Dynamic,
-            gains: Gains {
-                kp_per_s: 5000.0,
-                kd: 0.0,
-                ..Gains::PAPER
-            },
-            saturation: true,
-            ..SimConfig::default()
-        },
-        PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap()),
-    )
-    .unwrap();
+    let mut sim = high_gain_adept(ControllerKind::Dynamic, true);
     let err = sim
         .advance(6.0, |r| assert!(r.theta.is_finite()))
         .unwrap_err();
