@@ -6,16 +6,14 @@ use h4_core::{Params, PlatePose, PlateTrajectory, Robot, SingularityMeasures};
 use crate::clipboard::{self, CopyOutcome, PendingCopy};
 use crate::command::Command;
 use crate::e2e::{Reporter, UiState, WidgetRects};
+use crate::error::{describe, ExportError, TargetError};
 use crate::robot_scene::{self, HEIGHT_HANDLE_OFFSET_M, HEIGHT_HANDLE_RADIUS_M, TARGET_RADIUS_M};
 use crate::runner::Runner;
-use crate::settings::{Mode, Settings};
+use crate::settings::{Mode, Settings, TARGET_BOUNDS};
 use crate::target::{self, KinematicState};
 use crate::ui::{self, Notice};
 use crate::view3d::{self, Handle, Scene, ViewResponse};
 use crate::{export, link};
-
-/// Target positions are kept inside this box (m) so a wild drag cannot fly off.
-const TARGET_BOX_M: f64 = 0.6;
 
 /// The H4 simulator app. Settings persist; everything else is runtime state.
 #[derive(Debug)]
@@ -26,7 +24,7 @@ pub struct H4App {
     kinematic: Option<KinematicState>,
     runner: Runner,
     /// Why the target cannot be reached, if it cannot.
-    target_error: Option<String>,
+    target_error: Option<TargetError>,
     notices: Vec<Notice>,
     commands: Vec<Command>,
     gpu: bool,
@@ -35,6 +33,8 @@ pub struct H4App {
     reporter: Reporter,
     /// A scenario link being copied to the clipboard (the browser answers later).
     pending_copy: Option<(PendingCopy, String)>,
+    /// The "About the model" window is open.
+    show_about: bool,
 }
 
 impl H4App {
@@ -74,7 +74,7 @@ impl H4App {
         let robot = Robot::new(Params::default()).ok();
         let kinematic = robot
             .as_ref()
-            .and_then(|r| KinematicState::new(r, settings.target));
+            .and_then(|r| KinematicState::new(r, settings.target, settings.working_mode));
         let mut app = Self {
             settings,
             robot,
@@ -87,6 +87,7 @@ impl H4App {
             backend: "no GPU renderer".to_owned(),
             reporter: Reporter::default(),
             pending_copy: None,
+            show_about: false,
         };
         if app.robot.is_none() {
             app.notices
@@ -130,8 +131,8 @@ impl H4App {
         &self.notices
     }
 
-    pub fn target_error(&self) -> Option<&str> {
-        self.target_error.as_deref()
+    pub fn target_error(&self) -> Option<&TargetError> {
+        self.target_error.as_ref()
     }
 
     pub fn sim_time_s(&self) -> f64 {
@@ -148,8 +149,8 @@ impl H4App {
     }
 
     /// Why the simulation stopped or could not start, if it did.
-    pub fn sim_error(&self) -> Option<&str> {
-        self.runner.error.as_deref()
+    pub fn sim_error(&self) -> Option<&h4_core::SimError> {
+        self.runner.error.as_ref()
     }
 
     /// Motor angles and plate pose of the configuration drawn now.
@@ -189,6 +190,7 @@ impl H4App {
                         playing: self.runner.playing,
                         time_s: self.runner.time_s(),
                         has_sim: self.runner.sim().is_some(),
+                        max_torque_nm: self.limits().max_torque_nm,
                     };
                     let rects = ui::controls_ui(ui, &mut self.settings, view, &mut out);
                     widgets.play = rects.play;
@@ -198,7 +200,7 @@ impl H4App {
                     let displayed = self.displayed();
                     let measures = self.measures(displayed);
                     let view = ui::TargetView {
-                        target_error: self.target_error.as_deref(),
+                        target_error: self.target_error.as_ref(),
                         theta: displayed.map(|d| d.0),
                         pose: displayed.map(|d| d.1),
                         measures,
@@ -214,7 +216,8 @@ impl H4App {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 if let Some(err) = &self.runner.error {
-                    let notice = Notice::error(format!("{}. Press Reset.", sentence(err)));
+                    let notice =
+                        Notice::error(format!("{}. Press Reset.", sentence(&describe(err))));
                     ui::notice_ui(ui, &notice, false);
                 }
                 ui::notices_ui(ui, &self.notices, &mut out);
@@ -225,6 +228,7 @@ impl H4App {
                 widgets.target_handle = self.target_rect(&response);
                 self.handle_view(&response, &mut out);
             });
+        ui::about_model_ui(ui.ctx(), &mut self.show_about);
         for command in out {
             self.apply(command, ui.ctx());
         }
@@ -260,6 +264,13 @@ impl H4App {
                 if ui.button("Reset view").clicked() {
                     self.settings.camera.reset();
                 }
+                if ui
+                    .button("About the model")
+                    .on_hover_text("What the simulation simplifies or leaves out")
+                    .clicked()
+                {
+                    self.show_about = !self.show_about;
+                }
             });
         });
     }
@@ -286,11 +297,16 @@ impl H4App {
         });
     }
 
-    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
-        let max_torque = self
-            .robot
+    /// The robot's limits (the defaults when there is no robot).
+    fn limits(&self) -> h4_core::Limits {
+        self.robot
             .as_ref()
-            .map_or(14.0, |r| r.params().limits.max_torque_nm);
+            .map(|r| r.params().limits.clone())
+            .unwrap_or_default()
+    }
+
+    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
+        let max_torque = self.limits().max_torque_nm;
         // A minimum width that fits the figures, so the panel does not widen (and squeeze the
         // plots) when the first cycle completes.
         egui::Panel::right("metrics")
@@ -303,11 +319,7 @@ impl H4App {
     }
 
     fn plots_panel_ui(&mut self, ui: &mut egui::Ui) {
-        let limits = self
-            .robot
-            .as_ref()
-            .map(|r| r.params().limits.clone())
-            .unwrap_or_default();
+        let limits = self.limits();
         egui::Panel::bottom("plots")
             .resizable(true)
             .default_size(250.0)
@@ -344,7 +356,8 @@ impl H4App {
         let mut scene = Scene::default();
         robot_scene::add_floor(&mut scene);
         if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
-            robot_scene::add_robot(&mut scene, &robot.points(theta, &pose));
+            let rod_spacing_m = robot.params().geometry.rod_spacing_m;
+            robot_scene::add_robot(&mut scene, &robot.points(theta, &pose), rod_spacing_m);
         }
         let mut handles = Vec::new();
         if let Some(sim) = self.runner.sim() {
@@ -404,17 +417,18 @@ impl H4App {
             match drag.index {
                 0 => {
                     if let Some(hit) = drag.ray.hit_horizontal_plane(target.position.z as f32) {
-                        target.position.x = f64::from(hit.x).clamp(-TARGET_BOX_M, TARGET_BOX_M);
-                        target.position.y = f64::from(hit.y).clamp(-TARGET_BOX_M, TARGET_BOX_M);
+                        target.position.x = f64::from(hit.x);
+                        target.position.y = f64::from(hit.y);
                     }
                 }
                 _ => {
                     if let Some(z) = drag.ray.closest_z_on_vertical(target.position.as_vec3()) {
                         let z = f64::from(z) - f64::from(HEIGHT_HANDLE_OFFSET_M);
-                        target.position.z = z.clamp(-1.0, 0.0);
+                        target.position.z = z;
                     }
                 }
             }
+            *target = TARGET_BOUNDS.clamp(*target, before);
             if *target != before || drag.stopped {
                 out.push(Command::TargetChanged {
                     settled: drag.stopped,
@@ -422,8 +436,9 @@ impl H4App {
             }
         }
         if let Some((_, scroll)) = response.handle_scroll {
-            let alpha = target.alpha_rad + f64::from(scroll) * 0.0015;
-            target.alpha_rad = alpha.clamp(-core::f64::consts::PI, core::f64::consts::PI);
+            let before = *target;
+            target.alpha_rad += f64::from(scroll) * 0.0015;
+            *target = TARGET_BOUNDS.clamp(*target, before);
             out.push(Command::TargetChanged { settled: true });
         }
     }
@@ -509,10 +524,10 @@ impl H4App {
         self.notices.push(Notice::info(text).with_detail(url));
     }
 
-    fn push_result(&mut self, result: Result<String, String>) {
+    fn push_result(&mut self, result: Result<String, ExportError>) {
         self.notices.push(match result {
             Ok(msg) => Notice::info(msg),
-            Err(e) => Notice::error(format!("Export failed: {e}")),
+            Err(e) => Notice::error(format!("Export failed: {}", describe(&e))),
         });
     }
 
@@ -540,7 +555,10 @@ impl H4App {
         match self.settings.mode {
             Mode::Kinematic => self.refresh_target(),
             Mode::FollowTarget => {
-                self.target_error = self.runner.move_to(self.settings.target).err();
+                self.refresh_target();
+                if self.target_error.is_none() {
+                    self.target_error = self.runner.move_to(self.settings.target).err();
+                }
             }
             Mode::Adept => {}
         }
@@ -557,7 +575,7 @@ impl H4App {
                 k.set_target(robot, t);
                 k.error.clone()
             }
-            _ => target::solve(robot, t).err(),
+            _ => target::solve(robot, t, self.settings.working_mode).err(),
         };
     }
 }
@@ -577,7 +595,7 @@ impl eframe::App for H4App {
 }
 
 /// `text` with its first letter capitalised, as the start of a sentence.
-fn sentence(text: &str) -> String {
+pub(crate) fn sentence(text: &str) -> String {
     let mut chars = text.chars();
     chars.next().map_or_else(String::new, |first| {
         first.to_uppercase().chain(chars).collect()

@@ -3,6 +3,7 @@
 
 use h4_core::StepRecord;
 
+use crate::error::ExportError;
 use crate::runner::params_and_config;
 use crate::settings::Settings;
 
@@ -19,35 +20,37 @@ pub fn run_csv(records: &[StepRecord]) -> String {
 }
 
 /// JSON of the robot parameters and simulator configuration in use, plus the app settings.
-pub fn params_json(s: &Settings) -> Result<String, String> {
+pub fn params_json(s: &Settings) -> Result<String, ExportError> {
     let (params, config) = params_and_config(s);
     let doc = serde_json::json!({
         "params": params,
         "config": config,
         "settings": s,
     });
-    serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())
+    Ok(serde_json::to_string_pretty(&doc)?)
 }
 
 /// Offers `contents` to the user under `file_name`. Returns what happened, for a notice.
-pub fn save(file_name: &str, mime: &str, contents: &str) -> Result<String, String> {
+pub fn save(file_name: &str, mime: &str, contents: &str) -> Result<String, ExportError> {
     save_impl(file_name, mime, contents)
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-fn save_impl(file_name: &str, _mime: &str, contents: &str) -> Result<String, String> {
-    let path = std::env::current_dir()
-        .map_err(|e| e.to_string())?
-        .join(file_name);
-    std::fs::write(&path, contents)
-        .map_err(|e| format!("could not write {}: {e}", path.display()))?;
+fn save_impl(file_name: &str, _mime: &str, contents: &str) -> Result<String, ExportError> {
+    let write_error = |path: &std::path::Path| {
+        let path = path.display().to_string();
+        move |source| ExportError::Write { path, source }
+    };
+    let dir = std::env::current_dir().map_err(write_error(std::path::Path::new(".")))?;
+    let path = dir.join(file_name);
+    std::fs::write(&path, contents).map_err(write_error(&path))?;
     Ok(format!("Saved {}", path.display()))
 }
 
 #[cfg(target_arch = "wasm32")]
-fn save_impl(file_name: &str, mime: &str, contents: &str) -> Result<String, String> {
+fn save_impl(file_name: &str, mime: &str, contents: &str) -> Result<String, ExportError> {
     use wasm_bindgen::JsCast as _;
-    let js_err = |e: wasm_bindgen::JsValue| format!("{e:?}");
+    let js_err = |e: wasm_bindgen::JsValue| ExportError::Browser(format!("{e:?}"));
     let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(contents));
     let options = web_sys::BlobPropertyBag::new();
     options.set_type(mime);
@@ -56,12 +59,12 @@ fn save_impl(file_name: &str, mime: &str, contents: &str) -> Result<String, Stri
     let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js_err)?;
     let document = web_sys::window()
         .and_then(|w| w.document())
-        .ok_or("no document")?;
+        .ok_or_else(|| ExportError::Browser("the page has no document".to_owned()))?;
     let anchor = document
         .create_element("a")
         .map_err(js_err)?
         .dyn_into::<web_sys::HtmlAnchorElement>()
-        .map_err(|_| "not an anchor".to_owned())?;
+        .map_err(|_| ExportError::Browser("no download link could be made".to_owned()))?;
     anchor.set_href(&url);
     anchor.set_download(file_name);
     anchor.click();

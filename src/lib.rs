@@ -6,6 +6,7 @@ mod app;
 mod clipboard;
 mod command;
 mod e2e;
+mod error;
 mod export;
 mod history;
 mod link;
@@ -18,6 +19,7 @@ mod ui;
 pub mod view3d;
 
 pub use app::H4App;
+pub use error::{ExportError, TargetError};
 pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;

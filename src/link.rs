@@ -1,14 +1,16 @@
 //! Scenario links: the settings that define a run, encoded in the URL fragment.
 //!
-//! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0`.
+//! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0`
+//! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in).
 //! Every key is optional except `v`; a link with an unknown key, a bad number or an
 //! out-of-range value is rejected as a whole, so a half-read scenario never runs.
 
-use h4_core::ControllerKind;
+use h4_core::{ControllerKind, WorkingMode};
+
+use h4_core::Gains;
 
 use crate::settings::{
-    Mode, Settings, CYCLE_TIME_RANGE_S, KD_RANGE, KP_RANGE_PER_S, KV_RANGE_NM_PER_RAD_S,
-    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, SAMPLE_PERIOD_RANGE_MS,
+    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, TARGET_BOUNDS,
 };
 
 /// Version written into links; older or newer links are refused with a notice.
@@ -40,7 +42,7 @@ impl core::fmt::Display for LinkError {
 pub fn encode(s: &Settings) -> String {
     let t = &s.target;
     format!(
-        "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}",
+        "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}&wm={}",
         s.mode.name(),
         s.controller.name(),
         s.gains.kp_per_s,
@@ -56,6 +58,7 @@ pub fn encode(s: &Settings) -> String {
         t.position.y,
         t.position.z,
         t.alpha_rad.to_degrees(),
+        s.working_mode.index(),
     )
 }
 
@@ -89,6 +92,26 @@ fn in_range(
     }
 }
 
+/// A range in seconds as milliseconds.
+fn ms(r: core::ops::RangeInclusive<f64>) -> core::ops::RangeInclusive<f64> {
+    r.start() * 1e3..=r.end() * 1e3
+}
+
+/// A range in radians as degrees.
+fn deg(r: &core::ops::RangeInclusive<f64>) -> core::ops::RangeInclusive<f64> {
+    r.start().to_degrees()..=r.end().to_degrees()
+}
+
+fn working_mode(key: &str, value: &str) -> Result<WorkingMode, LinkError> {
+    match value.parse::<u8>() {
+        Ok(n) if n < 16 => Ok(WorkingMode::from_index(n)),
+        _ => Err(field(
+            key,
+            format!("must be a working mode 0..15, got '{value}'"),
+        )),
+    }
+}
+
 fn flag(key: &str, value: &str) -> Result<bool, LinkError> {
     match value {
         "1" | "true" => Ok(true),
@@ -116,23 +139,26 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
                 s.controller = ControllerKind::from_name(value)
                     .ok_or_else(|| field(key, format!("is not a controller: '{value}'")))?;
             }
-            "kp" => s.gains.kp_per_s = in_range(key, value, &KP_RANGE_PER_S)?,
-            "kd" => s.gains.kd = in_range(key, value, &KD_RANGE)?,
-            "kv" => s.gains.kv_nm_per_rad_s = in_range(key, value, &KV_RANGE_NM_PER_RAD_S)?,
+            "kp" => s.gains.kp_per_s = in_range(key, value, &Gains::KP_RANGE_PER_S)?,
+            "kd" => s.gains.kd = in_range(key, value, &Gains::KD_RANGE)?,
+            "kv" => s.gains.kv_nm_per_rad_s = in_range(key, value, &Gains::KV_RANGE_NM_PER_RAD_S)?,
             "dt_ms" => {
-                s.gains.sample_period_s = in_range(key, value, &SAMPLE_PERIOD_RANGE_MS)? * 1e-3
+                s.gains.sample_period_s =
+                    in_range(key, value, &ms(Gains::SAMPLE_PERIOD_RANGE_S))? * 1e-3
             }
             "sat" => s.saturation = flag(key, value)?,
             "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
             "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,
             "speed" => s.playback_speed = in_range(key, value, &PLAYBACK_SPEED_RANGE)?,
             "loop" => s.looping = flag(key, value)?,
-            "x" => s.target.position.x = in_range(key, value, &(-1.0..=1.0))?,
-            "y" => s.target.position.y = in_range(key, value, &(-1.0..=1.0))?,
-            "z" => s.target.position.z = in_range(key, value, &(-1.5..=0.5))?,
+            "x" => s.target.position.x = in_range(key, value, &TARGET_BOUNDS.x_m)?,
+            "y" => s.target.position.y = in_range(key, value, &TARGET_BOUNDS.y_m)?,
+            "z" => s.target.position.z = in_range(key, value, &TARGET_BOUNDS.z_m)?,
             "alpha_deg" => {
-                s.target.alpha_rad = in_range(key, value, &(-180.0..=180.0))?.to_radians()
+                s.target.alpha_rad =
+                    in_range(key, value, &deg(&TARGET_BOUNDS.alpha_rad))?.to_radians()
             }
+            "wm" => s.working_mode = working_mode(key, value)?,
             _ => return Err(field(key, "is not a known setting")),
         }
     }

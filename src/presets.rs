@@ -1,51 +1,43 @@
-//! One-click scenarios: the paper's four simulation runs (Figs. 9–12).
+//! One-click scenarios: the paper's four simulation runs (Figs. 9–12), from the core's table.
 
-use h4_core::{ControllerKind, Gains};
+use h4_core::{Gains, PaperScenario, PAPER_SCENARIOS};
 
 use crate::settings::{Mode, Settings};
 
+/// One of [`PAPER_SCENARIOS`], by its index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Preset {
-    Fig9,
-    Fig10,
-    Fig11,
-    Fig12,
-}
+pub struct Preset(usize);
 
 impl Preset {
-    pub const ALL: [Self; 4] = [Self::Fig9, Self::Fig10, Self::Fig11, Self::Fig12];
+    pub const ALL: [Self; PAPER_SCENARIOS.len()] = [Self(0), Self(1), Self(2), Self(3)];
 
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Fig9 => "Fig. 9",
-            Self::Fig10 => "Fig. 10",
-            Self::Fig11 => "Fig. 11",
-            Self::Fig12 => "Fig. 12",
-        }
+    pub fn scenario(self) -> &'static PaperScenario {
+        &PAPER_SCENARIOS[self.0 % PAPER_SCENARIOS.len()]
     }
 
-    pub fn description(self) -> &'static str {
-        match self {
-            Self::Fig9 => "PD control, Tc = 0.84 s",
-            Self::Fig10 => "PD + velocity feed-forward, Tc = 0.84 s",
-            Self::Fig11 => "Dynamic control, Tc = 0.84 s",
-            Self::Fig12 => "Dynamic control, Tc = 0.49 s",
-        }
+    /// "Fig. 9".
+    pub fn label(self) -> String {
+        self.scenario().label()
     }
 
-    /// The paper's runs: its gains, no payload, and no torque limit (its ADAMS runs had none).
+    /// "PD control, Tc = 0.84 s, no torque limit".
+    pub fn description(self) -> String {
+        let s = self.scenario();
+        format!(
+            "{}, Tc = {} s, paper gains, no payload, no torque limit (as in the paper)",
+            s.title, s.cycle_time_s
+        )
+    }
+
+    /// Sets the paper's run: its controller and cycle time, its gains, no payload, and the
+    /// paper's saturation (off).
     pub fn apply(self, s: &mut Settings) {
-        let (controller, cycle_time_s) = match self {
-            Self::Fig9 => (ControllerKind::Pd, 0.84),
-            Self::Fig10 => (ControllerKind::PdFeedForward, 0.84),
-            Self::Fig11 => (ControllerKind::Dynamic, 0.84),
-            Self::Fig12 => (ControllerKind::Dynamic, 0.49),
-        };
+        let p = self.scenario();
         s.mode = Mode::Adept;
-        s.controller = controller;
-        s.cycle_time_s = cycle_time_s;
+        s.controller = p.controller;
+        s.cycle_time_s = p.cycle_time_s;
         s.gains = Gains::PAPER;
-        s.saturation = false;
+        s.saturation = PaperScenario::SATURATION;
         s.payload_kg = 0.0;
     }
 }

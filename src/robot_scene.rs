@@ -8,8 +8,6 @@ use h4_core::RobotPoints;
 
 /// Height of the drawn floor grid (below the tool tip at the home pose).
 pub const FLOOR_Z_M: f32 = -0.66;
-/// Spacing of the parallelogram rods along the motor axis (visual only).
-const ROD_SPACING_M: f32 = 0.06;
 
 mod palette {
     use egui::Color32;
@@ -70,7 +68,9 @@ pub fn add_floor(scene: &mut Scene) {
 }
 
 /// The robot: frame, motors, arms, parallelogram rods, ball joints, traveling plate and tool.
-pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
+/// `rod_spacing_m`: the distance between the two rods of each parallelogram
+/// (`geometry.rod_spacing_m`); the model's single rod runs midway between them.
+pub fn add_robot(scene: &mut Scene, p: &RobotPoints, rod_spacing_m: f64) {
     // Frame the motors hang from.
     scene.cuboid(
         Vec3::new(0.0, 0.0, 0.075),
@@ -78,7 +78,7 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints) {
         Quat::from_rotation_z(core::f32::consts::FRAC_PI_4),
         palette::FRAME,
     );
-    let half_rod = 0.5 * ROD_SPACING_M;
+    let half_rod = 0.5 * rod_spacing_m as f32;
     for i in 0..4 {
         let a = f(p.motors[i]);
         let b = f(p.elbows[i]);

@@ -5,9 +5,11 @@ use std::collections::VecDeque;
 
 use glam::DVec3;
 use h4_core::{
-    AdeptCycle, Metrics, Params, PlatePose, PlateTrajectory, SimConfig, Simulation, StepRecord,
+    AdeptCycle, Metrics, Params, PlatePose, PlateTrajectory, SimConfig, SimError, Simulation,
+    StepRecord,
 };
 
+use crate::error::TargetError;
 use crate::history::History;
 use crate::settings::{Mode, Settings};
 
@@ -26,17 +28,28 @@ const TRAIL_LEN: usize = 400;
 /// Simulated time advanced by the Step button.
 pub const STEP_DURATION_S: f64 = 0.01;
 
-/// Parameters and simulator configuration for the current settings.
+/// Longest plant step the app uses (s).
+const MAX_PLANT_STEP_S: f64 = 1e-4;
+
+/// Parameters and simulator configuration for the current settings. The plant step is the
+/// longest one, up to [`MAX_PLANT_STEP_S`], that divides ΔT and keeps the drive stable
+/// ([`SimConfig::stable_plant_step_s`]), so stiff gains run with a finer step instead of
+/// diverging.
 pub fn params_and_config(s: &Settings) -> (Params, SimConfig) {
     let mut params = Params::default();
     params.inertia.payload_kg = s.payload_kg;
-    params.gains = s.gains;
-    let config = SimConfig {
+    let mut config = SimConfig {
         controller: s.controller,
         gains: s.gains,
         saturation: s.saturation,
+        working_mode: s.working_mode,
         ..SimConfig::default()
     };
+    let longest = config.stable_plant_step_s(&params).min(MAX_PLANT_STEP_S);
+    let period = config.gains.sample_period_s;
+    // Bounded: ΔT ≤ 20 ms and the stable step ≥ 1.1e-5 s for the accepted gains.
+    let per_sample = (period / longest).ceil().clamp(1.0, 10_000.0);
+    config.plant_dt_s = period / per_sample;
     (params, config)
 }
 
@@ -65,7 +78,7 @@ pub struct FrameStats {
 pub struct Runner {
     sim: Option<Simulation>,
     /// Why there is no simulation or why it stopped: shown to the user.
-    pub error: Option<String>,
+    pub error: Option<SimError>,
     pub playing: bool,
     pub history: History,
     pub previous: Option<History>,
@@ -146,7 +159,7 @@ impl Runner {
             Mode::Adept => match AdeptCycle::new(s.cycle_time_s) {
                 Ok(cycle) => PlateTrajectory::Adept(cycle),
                 Err(e) => {
-                    self.error = Some(format!("Adept cycle: {e}"));
+                    self.error = Some(e.into());
                     return;
                 }
             },
@@ -154,7 +167,7 @@ impl Runner {
         };
         match Simulation::new(params, config, trajectory) {
             Ok(sim) => self.sim = Some(sim),
-            Err(e) => self.error = Some(e.to_string()),
+            Err(e) => self.error = Some(e),
         }
     }
 
@@ -183,11 +196,11 @@ impl Runner {
     }
 
     /// Sends the plate to `target` (follow-target mode). Returns the reason when it cannot.
-    pub fn move_to(&mut self, target: PlatePose) -> Result<(), String> {
+    pub fn move_to(&mut self, target: PlatePose) -> Result<(), TargetError> {
         let Some(sim) = self.sim.as_mut() else {
-            return Err("no simulation is running".to_owned());
+            return Err(TargetError::NoSimulation);
         };
-        sim.move_to(target).map_err(|e| e.to_string())?;
+        sim.move_to(target)?;
         self.metrics.current = Metrics::default();
         self.playing = true;
         Ok(())
@@ -201,7 +214,7 @@ impl Runner {
         let (params, config) = params_and_config(s);
         let result = sim.set_config(config).and_then(|()| sim.set_params(params));
         if let Err(e) = result {
-            self.error = Some(e.to_string());
+            self.error = Some(e);
             self.playing = false;
         }
     }
@@ -300,7 +313,7 @@ impl Runner {
                     }
                 }
                 Err(e) => {
-                    self.error = Some(e.to_string());
+                    self.error = Some(e);
                     self.playing = false;
                     break;
                 }

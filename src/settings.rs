@@ -1,7 +1,9 @@
 //! Settings that persist across reloads (eframe storage) and travel in links: one serde struct.
 
+use core::ops::RangeInclusive;
+
 use glam::DVec3;
-use h4_core::{ControllerKind, Gains, PlatePose};
+use h4_core::{ControllerKind, Gains, PlatePose, WorkingMode};
 
 use crate::view3d::OrbitCamera;
 
@@ -11,12 +13,47 @@ pub const CYCLE_TIME_RANGE_S: core::ops::RangeInclusive<f64> = 0.3..=1.5;
 pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
-/// Gains the UI and links accept (wide enough to make the loop unstable on purpose).
-pub const KP_RANGE_PER_S: core::ops::RangeInclusive<f64> = 0.0..=10_000.0;
-pub const KD_RANGE: core::ops::RangeInclusive<f64> = 0.0..=100.0;
-pub const KV_RANGE_NM_PER_RAD_S: core::ops::RangeInclusive<f64> = 0.1..=1_000.0;
-/// Controller sample period ΔT (ms).
-pub const SAMPLE_PERIOD_RANGE_MS: core::ops::RangeInclusive<f64> = 0.1..=20.0;
+
+/// Where the target may be put (base frame Σb, m and rad), by typing, dragging, a link or a
+/// stored setting alike. Wider than the workspace, so the robot can be asked for a pose it
+/// cannot reach and say why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TargetBounds {
+    pub x_m: RangeInclusive<f64>,
+    pub y_m: RangeInclusive<f64>,
+    pub z_m: RangeInclusive<f64>,
+    pub alpha_rad: RangeInclusive<f64>,
+}
+
+/// The one target range.
+pub const TARGET_BOUNDS: TargetBounds = TargetBounds {
+    x_m: -0.6..=0.6,
+    y_m: -0.6..=0.6,
+    z_m: -1.0..=0.0,
+    alpha_rad: -core::f64::consts::PI..=core::f64::consts::PI,
+};
+
+impl TargetBounds {
+    /// The pose pulled into the bounds (a non-finite coordinate takes the fallback's).
+    pub fn clamp(&self, pose: PlatePose, fallback: PlatePose) -> PlatePose {
+        let c = |v: f64, r: &RangeInclusive<f64>, f: f64| {
+            if v.is_finite() {
+                v.clamp(*r.start(), *r.end())
+            } else {
+                f
+            }
+        };
+        let (p, f) = (pose.position, fallback.position);
+        PlatePose::new(
+            DVec3::new(
+                c(p.x, &self.x_m, f.x),
+                c(p.y, &self.y_m, f.y),
+                c(p.z, &self.z_m, f.z),
+            ),
+            c(pose.alpha_rad, &self.alpha_rad, fallback.alpha_rad),
+        )
+    }
+}
 
 /// What drives the robot.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -68,7 +105,9 @@ pub struct Settings {
     pub mode: Mode,
     pub controller: ControllerKind,
     pub gains: Gains,
-    /// Clip motor torques at ±14 N·m.
+    /// Elbow-out or elbow-in per leg (eq. 2's two roots).
+    pub working_mode: WorkingMode,
+    /// Clip motor torques at the motor limit (`limits.max_torque_nm`).
     pub saturation: bool,
     pub payload_kg: f64,
     pub cycle_time_s: f64,
@@ -91,6 +130,7 @@ impl Default for Settings {
             mode: Mode::default(),
             controller: ControllerKind::Dynamic,
             gains: Gains::PAPER,
+            working_mode: WorkingMode::ELBOW_OUT,
             saturation: true,
             payload_kg: 0.0,
             cycle_time_s: 0.84,
@@ -121,9 +161,7 @@ impl Settings {
         if self.gains.validate().is_err() {
             self.gains = d.gains;
         }
-        if !self.target.is_finite() {
-            self.target = d.target;
-        }
+        self.target = TARGET_BOUNDS.clamp(self.target, d.target);
         self
     }
 }

@@ -1,7 +1,9 @@
 //! The target pose: inverse kinematics for it, and what the UI reports about it.
 
 use glam::DVec4;
-use h4_core::{CartesianSample, PlatePose, Robot, SingularityMeasures, WorkingMode};
+use h4_core::{AssemblySide, CartesianSample, PlatePose, Robot, SingularityMeasures, WorkingMode};
+
+use crate::error::TargetError;
 
 /// A reachable pose with its motor angles and singularity measures.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -11,12 +13,14 @@ pub struct Solved {
     pub measures: SingularityMeasures,
 }
 
-/// Solves eq. (2) for the pose and checks it is not (nearly) singular. The error is the core's
-/// message, ready for the UI.
-pub fn solve(robot: &Robot, pose: PlatePose) -> Result<Solved, String> {
-    let reference = robot
-        .joint_reference(&CartesianSample::at_rest(pose), WorkingMode::ELBOW_OUT)
-        .map_err(|e| e.to_string())?;
+/// Solves eq. (2) for the pose in the working mode, checks it is not (nearly) singular, and
+/// that the robot can get there from home without passing the parallel singularity.
+pub fn solve(robot: &Robot, pose: PlatePose, mode: WorkingMode) -> Result<Solved, TargetError> {
+    let reference = robot.joint_reference(&CartesianSample::at_rest(pose), mode)?;
+    match robot.assembly_side(reference.theta, &pose) {
+        AssemblySide::Home => {}
+        other => return Err(TargetError::Assembly(other)),
+    }
     Ok(Solved {
         pose,
         theta: reference.theta,
@@ -29,29 +33,31 @@ pub fn solve(robot: &Robot, pose: PlatePose) -> Result<Solved, String> {
 pub struct KinematicState {
     pub last_good: Solved,
     /// Why the current target is not reachable, if it is not.
-    pub error: Option<String>,
+    pub error: Option<TargetError>,
+    mode: WorkingMode,
 }
 
 impl KinematicState {
     /// Starts at `pose`, or at the robot's home if that is not reachable.
-    pub fn new(robot: &Robot, pose: PlatePose) -> Option<Self> {
+    pub fn new(robot: &Robot, pose: PlatePose, mode: WorkingMode) -> Option<Self> {
         let mut error = None;
-        let solved = match solve(robot, pose) {
+        let solved = match solve(robot, pose, mode) {
             Ok(s) => s,
             Err(e) => {
                 error = Some(e);
-                solve(robot, robot.params().geometry.home).ok()?
+                solve(robot, robot.params().geometry.home, mode).ok()?
             }
         };
         Some(Self {
             last_good: solved,
             error,
+            mode,
         })
     }
 
     /// Tries a new target; on failure the robot stays where it was and the reason is kept.
     pub fn set_target(&mut self, robot: &Robot, pose: PlatePose) {
-        match solve(robot, pose) {
+        match solve(robot, pose, self.mode) {
             Ok(s) => {
                 self.last_good = s;
                 self.error = None;

@@ -31,6 +31,7 @@ fn typed_unreachable_target_is_reported() {
     let Some(reason) = app.target_error() else {
         panic!("z = −0.95 m must be unreachable");
     };
+    let reason = h4_core::ErrorChain(reason).to_string();
     assert!(reason.contains("leg"), "reason names the leg: {reason}");
-    h.get_by_label_contains("Unreachable");
+    h.get_by_label_contains("out of reach");
 }

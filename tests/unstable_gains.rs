@@ -27,5 +27,9 @@ fn unstable_gains_halt_with_a_reason() {
         panic!("the run should have stopped (t = {} s)", app.sim_time_s());
     };
     assert!(!app.is_playing(), "a halted run is paused");
-    assert!(reason.contains("unstable"), "readable reason: {reason}");
+    let halt = reason.halt_reason();
+    assert!(
+        halt.is_some_and(h4_core::HaltReason::is_instability),
+        "halted as unstable: {reason:?}"
+    );
 }

@@ -1,15 +1,12 @@
 //! Mode, playback, controller and gains, presets, link and export.
 
 use egui::Rect;
-use h4_core::ControllerKind;
+use h4_core::{ControllerKind, Gains};
 
 use crate::command::Command;
 use crate::presets::Preset;
 use crate::runner::STEP_DURATION_S;
-use crate::settings::{
-    Mode, Settings, CYCLE_TIME_RANGE_S, KD_RANGE, KP_RANGE_PER_S, KV_RANGE_NM_PER_RAD_S,
-    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, SAMPLE_PERIOD_RANGE_MS,
-};
+use crate::settings::{Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE};
 
 /// Read-only run state the controls show.
 #[derive(Clone, Copy, Debug)]
@@ -17,6 +14,8 @@ pub struct ControlsView {
     pub playing: bool,
     pub time_s: f64,
     pub has_sim: bool,
+    /// The motors' torque limit (N·m), from the parameters.
+    pub max_torque_nm: f64,
 }
 
 /// Screen rectangles of the playback buttons (for the browser test).
@@ -120,7 +119,7 @@ pub fn controls_ui(
                 "Kp (1/s)",
                 egui::DragValue::new(&mut g.kp_per_s)
                     .update_while_editing(false)
-                    .range(KP_RANGE_PER_S)
+                    .range(Gains::KP_RANGE_PER_S)
                     .speed(1.0),
             )
             .changed();
@@ -130,7 +129,7 @@ pub fn controls_ui(
                 "Kd",
                 egui::DragValue::new(&mut g.kd)
                     .update_while_editing(false)
-                    .range(KD_RANGE)
+                    .range(Gains::KD_RANGE)
                     .speed(0.05),
             )
             .changed();
@@ -140,18 +139,19 @@ pub fn controls_ui(
                 "Kv (N·m·s/rad)",
                 egui::DragValue::new(&mut g.kv_nm_per_rad_s)
                     .update_while_editing(false)
-                    .range(KV_RANGE_NM_PER_RAD_S)
+                    .range(Gains::KV_RANGE_NM_PER_RAD_S)
                     .speed(0.1),
             )
             .changed();
             ui.end_row();
             let mut dt_ms = g.sample_period_s * 1e3;
+            let dt_range_ms = Gains::SAMPLE_PERIOD_RANGE_S;
             if labelled(
                 ui,
                 "ΔT (ms)",
                 egui::DragValue::new(&mut dt_ms)
                     .update_while_editing(false)
-                    .range(SAMPLE_PERIOD_RANGE_MS)
+                    .range(dt_range_ms.start() * 1e3..=dt_range_ms.end() * 1e3)
                     .speed(0.05)
                     .fixed_decimals(2),
             )
@@ -173,7 +173,10 @@ pub fn controls_ui(
             ui.end_row();
         });
         changed |= ui
-            .checkbox(&mut s.saturation, "Torque saturation ±14 N·m")
+            .checkbox(
+                &mut s.saturation,
+                format!("Torque saturation ±{} N·m", view.max_torque_nm),
+            )
             .changed();
         if changed {
             out.push(Command::ApplySettings);

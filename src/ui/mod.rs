@@ -1,11 +1,13 @@
 //! The panels around the 3D view; each emits [`crate::command::Command`]s.
 
+mod about;
 mod controls;
 mod metrics_panel;
 mod notices;
 mod plots;
 mod target_panel;
 
+pub use about::about_model_ui;
 pub use controls::controls_ui;
 pub use controls::ControlsView;
 pub use metrics_panel::metrics_ui;

@@ -4,12 +4,14 @@ use glam::DVec4;
 use h4_core::{PlatePose, SingularityMeasures};
 
 use crate::command::Command;
+use crate::error::{describe, TargetError};
+use crate::settings::TARGET_BOUNDS;
 
 /// What the panel shows about the robot now.
 #[derive(Clone, Copy, Debug)]
 pub struct TargetView<'a> {
     /// Why the target cannot be reached, if it cannot.
-    pub target_error: Option<&'a str>,
+    pub target_error: Option<&'a TargetError>,
     /// Motor angles of the drawn configuration.
     pub theta: Option<DVec4>,
     pub pose: Option<PlatePose>,
@@ -40,9 +42,12 @@ pub fn target_ui(
         .num_columns(2)
         .show(ui, |ui| {
             let mut mm = [target.position.x, target.position.y, target.position.z].map(|v| v * 1e3);
-            for (label, v) in ["x (mm)", "y (mm)", "z (mm)"]
+            let b = &TARGET_BOUNDS;
+            let ranges = [&b.x_m, &b.y_m, &b.z_m].map(|r| r.start() * 1e3..=r.end() * 1e3);
+            for ((label, v), range) in ["x (mm)", "y (mm)", "z (mm)"]
                 .into_iter()
                 .zip(mm.iter_mut())
+                .zip(ranges)
             {
                 let name = ui.label(label);
                 let r = ui
@@ -51,7 +56,7 @@ pub fn target_ui(
                             .update_while_editing(false)
                             .speed(1.0)
                             .fixed_decimals(1)
-                            .range(-1500.0..=1500.0),
+                            .range(range),
                     )
                     .labelled_by(name.id);
                 changed |= r.changed();
@@ -66,7 +71,7 @@ pub fn target_ui(
                         .update_while_editing(false)
                         .speed(0.5)
                         .fixed_decimals(1)
-                        .range(-180.0..=180.0),
+                        .range(b.alpha_rad.start().to_degrees()..=b.alpha_rad.end().to_degrees()),
                 )
                 .labelled_by(name.id);
             changed |= r.changed();
@@ -82,7 +87,7 @@ pub fn target_ui(
     }
     match view.target_error {
         Some(reason) => {
-            ui.colored_label(RED, format!("Unreachable: {reason}"));
+            ui.colored_label(RED, crate::app::sentence(&describe(reason)));
         }
         None => {
             ui.weak("Reachable.");

@@ -8,7 +8,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 #[command(
     name = "h4",
     version,
-    about = "Simulator of the H4 parallel robot (Choi et al., ICRA 2003)"
+    about = "Simulator of the H4 parallel robot (Choi et al., ICRA 2003)",
+    after_long_help = format!("What the model leaves out:\n\n{}", h4_core::model_limits_text())
 )]
 pub struct Cli {
     /// Load robot parameters from this JSON file (see `h4 params`).
@@ -35,6 +36,9 @@ pub enum Command {
         /// Working mode 0..15: bit i set means leg i+1 elbow-in.
         #[arg(long, default_value_t = 0)]
         mode: u8,
+        /// Print the answer as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Forward kinematics: plate pose for four motor angles (degrees).
     Fk {
@@ -74,10 +78,10 @@ pub enum OnOff {
 pub struct RunArgs {
     #[arg(long, value_enum, default_value = "dynamic")]
     pub controller: ControllerArg,
-    /// Cycle time Tc (s).
+    /// Cycle time Tc (s; at most 10).
     #[arg(long, default_value_t = 0.84, allow_negative_numbers = true)]
     pub cycle_time: f64,
-    /// Clip the driver torque at the motor limit (14 N·m).
+    /// Clip the driver torque at the motor limit (limits.max_torque_nm: 14 N·m by default).
     #[arg(long, value_enum, default_value = "off")]
     pub saturation: OnOff,
     /// Position gain Kp (1/s); default from the parameters (paper: 100).
@@ -92,11 +96,11 @@ pub struct RunArgs {
     /// Controller sample period ΔT (s; default 0.001).
     #[arg(long, allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
-    /// Plant integration step (s; default 1e-4).
+    /// Fixed plant integration step (s; default 1e-4; 1e-5..1e-2 and at most ΔT).
     #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
     pub dt: f64,
-    /// Write the time series as CSV.
-    #[arg(long, value_name = "FILE")]
+    /// Write the time series as CSV to FILE, or to stdout with `-`.
+    #[arg(long, value_name = "FILE|-")]
     pub csv: Option<PathBuf>,
     /// Keep every N-th plant step in the CSV (1 keeps all: the torque ripples at ΔT).
     #[arg(long, default_value_t = 1)]

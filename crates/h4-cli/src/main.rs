@@ -3,6 +3,7 @@
 mod cli;
 mod commands;
 mod figures;
+mod output;
 
 use std::process::ExitCode;
 
@@ -31,6 +32,8 @@ fn main() -> ExitCode {
     };
     match commands::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader went away (`h4 run | head -1`): nothing left to tell anyone.
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln_line(&format!("error: {e:#}"));
             ExitCode::FAILURE

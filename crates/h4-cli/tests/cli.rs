@@ -151,3 +151,87 @@ fn paper_writes_the_figures_and_the_table() {
     assert_eq!(table.lines().count(), 6, "{table}");
     assert!(table.contains("Fig. 12"));
 }
+
+#[test]
+fn hostile_numbers_give_one_typed_line_not_a_crash() {
+    // Was: a 3 PB allocation and an abort.
+    assert_one_line_error(
+        &h4(&["run", "--cycle-time", "1e9"]),
+        "at most 10.0 s, got 1000000000.0 s",
+    );
+    // Was: NaN motor angles with exit 0.
+    assert_one_line_error(&h4(&["ik", "1e300", "0", "-0.5", "0"]), "too far");
+    // Was: "must be greater than zero".
+    assert_one_line_error(
+        &h4(&["run", "--sample-period", "0.5"]),
+        "gains.sample_period_s must be in [0.0001, 0.02], got 0.5",
+    );
+    assert_one_line_error(&h4(&["run", "--dt", "1e-9"]), "plant step must be in");
+    assert_one_line_error(&h4(&["run", "--kv", "1000"]), "at most 1.10e-5 s is stable");
+    // Was: accepted, then a parallel-singularity message said twice.
+    let dir = temp_dir("huge");
+    let path = dir.join("huge.json");
+    std::fs::write(&path, r#"{"geometry": {"arm_length_m": 1e308}}"#).unwrap();
+    let o = h4(&["--params", path.to_str().unwrap(), "run"]);
+    assert_one_line_error(
+        &o,
+        "geometry.arm_length_m must be in [0.001, 10.0], got 1e308",
+    );
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_h4"))
+        .args(["run", "--csv", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Read one line, then hang up: the rest of the CSV meets a closed pipe.
+    let mut out = child.stdout.take().unwrap();
+    let mut first = [0u8; 16];
+    std::io::Read::read_exact(&mut out, &mut first).unwrap();
+    drop(out);
+    let o = child.wait_with_output().unwrap();
+    let err = stderr(&o);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(o.status.success(), "{:?}: {err}", o.status);
+}
+
+#[test]
+fn csv_dash_streams_to_stdout() {
+    let o = h4(&["run", "--csv", "-", "--record-every", "100"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = stdout(&o);
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().starts_with("t_s,theta1_rad"));
+    // 0.84 s at 0.1 ms, every 100th step, plus the initial state.
+    assert_eq!(lines.count(), 85, "{csv:.200}");
+    assert!(!PathBuf::from("-").exists(), "no file named '-'");
+    // The human summary moved to stderr.
+    assert!(stderr(&o).contains("max joint error"), "{}", stderr(&o));
+}
+
+#[test]
+fn ik_says_when_a_pose_is_across_the_parallel_singularity() {
+    let o = h4(&["ik", "0", "0", "-0.5", "95", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["assembly"], "across_parallel_singularity", "{v}");
+    assert_eq!(v["theta_deg"].as_array().unwrap().len(), 4);
+    let o = h4(&["ik", "0.05", "0", "-0.5", "10", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["assembly"], "home", "{v}");
+    assert_eq!(v["mode"], 0);
+}
+
+#[test]
+fn help_states_the_model_limits() {
+    let o = h4(&["--help"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    assert!(text.contains("What the model leaves out"), "{text}");
+    assert!(text.contains("roll"), "{text}");
+    assert!(text.contains("0.41 kg"), "{text}");
+}

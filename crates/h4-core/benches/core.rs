@@ -66,7 +66,12 @@ fn whole_cycle(c: &mut Criterion) {
         };
         let cycle = AdeptCycle::new(tc).unwrap();
         group.bench_function(name, |b| {
-            b.iter(|| run_cycle(Params::default(), config, black_box(cycle), 10).unwrap())
+            b.iter(|| {
+                run_cycle(Params::default(), config, black_box(cycle), |r| {
+                    black_box(r);
+                })
+                .unwrap()
+            })
         });
     }
     group.finish();

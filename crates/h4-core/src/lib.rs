@@ -8,8 +8,10 @@ mod control;
 mod dynamics;
 mod kinematics;
 mod linalg;
+mod model_limits;
 mod params;
 mod pose;
+mod scenarios;
 mod simulation;
 mod trajectory;
 
@@ -17,6 +19,7 @@ pub use control::servo_torque;
 pub use control::velocity_command;
 pub use control::ControllerInput;
 pub use control::ControllerKind;
+pub use control::Gains;
 pub use control::ServoOutput;
 pub use dynamics::Energy;
 pub use dynamics::MotionKinematics;
@@ -25,6 +28,7 @@ pub use dynamics::PlantError;
 pub use dynamics::PlantOptions;
 pub use dynamics::RodMassModel;
 pub use dynamics::SimplifiedModel;
+pub use kinematics::AssemblySide;
 pub use kinematics::Branch;
 pub use kinematics::Configuration;
 pub use kinematics::FkError;
@@ -38,16 +42,19 @@ pub use kinematics::SingularityMeasures;
 pub use kinematics::WorkingMode;
 pub use kinematics::WorkspaceCell;
 pub use kinematics::WorkspaceSlice;
+pub use model_limits::{model_limits_text, ModelLimit, MODEL_LIMITS};
 pub use params::Friction;
-pub use params::Gains;
 pub use params::Geometry;
 pub use params::Inertia;
 pub use params::Limits;
 pub use params::Params;
 pub use params::ParamsError;
 pub use pose::PlatePose;
+pub use scenarios::{PaperScenario, PAPER_SCENARIOS};
 pub use simulation::integrate_step;
 pub use simulation::run_cycle;
+pub use simulation::run_cycle_recorded;
+pub use simulation::HaltReason;
 pub use simulation::Integrator;
 pub use simulation::Metrics;
 pub use simulation::PlantState;
@@ -67,3 +74,19 @@ pub use trajectory::ReferenceError;
 pub use trajectory::TrajectoryError;
 
 pub use glam::{DMat4, DVec3, DVec4};
+
+/// Shows an error with its chain of causes, "what: why: why", on one line.
+#[derive(Debug, Clone, Copy)]
+pub struct ErrorChain<'a>(pub &'a dyn std::error::Error);
+
+impl std::fmt::Display for ErrorChain<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)?;
+        let mut cause = self.0.source();
+        while let Some(e) = cause {
+            write!(f, ": {e}")?;
+            cause = e.source();
+        }
+        Ok(())
+    }
+}

@@ -2,9 +2,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use h4_core::{
-    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, IkError, Params, ParamsError, PlatePose,
-    PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation, SingularityError,
-    TrajectoryError, WorkingMode,
+    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, HaltReason, IkError, Params, ParamsError,
+    PlatePose, PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation,
+    SingularityError, TrajectoryError, WorkingMode,
 };
 
 fn adept_sim() -> Simulation {
@@ -55,7 +55,7 @@ fn non_finite_and_negative_parameters_are_rejected() {
     p.inertia.arm_mass_kg = -0.1;
     assert!(matches!(
         p.validate(),
-        Err(ParamsError::Negative {
+        Err(ParamsError::OutOfRange {
             field: "inertia.arm_mass_kg",
             ..
         })
@@ -70,7 +70,7 @@ fn non_finite_and_negative_parameters_are_rejected() {
 
 #[test]
 fn zero_or_negative_cycle_time_is_rejected() {
-    for t in [0.0, -0.84, 0.03, f64::INFINITY] {
+    for t in [0.0, -0.84, 0.03, 10.5, 1e9, f64::NAN, f64::INFINITY] {
         assert!(
             matches!(AdeptCycle::new(t), Err(TrajectoryError::CycleTime { .. })),
             "{t}"
@@ -88,7 +88,10 @@ fn invalid_gains_are_rejected_before_running() {
     };
     assert!(matches!(
         sim.set_config(config),
-        Err(SimError::Params(ParamsError::NotPositive { .. }))
+        Err(SimError::Params(ParamsError::OutOfRange {
+            field: "gains.kv_nm_per_rad_s",
+            ..
+        }))
     ));
     config.gains = Gains {
         kp_per_s: f64::NAN,
@@ -121,16 +124,13 @@ fn unstable_gains_stop_the_run_with_a_reason() {
         Params::default(),
         config,
         AdeptCycle::new(0.84).unwrap(),
-        10,
+        |_| {},
     )
     .unwrap_err();
     match err {
-        SimError::Diverged { t_s, reason } => {
+        SimError::Halted { t_s, reason } => {
             assert!(t_s > 0.0 && t_s < 0.84, "{t_s}");
-            assert!(
-                reason.contains("unstable") || reason.contains("stop"),
-                "{reason}"
-            );
+            assert!(reason.is_instability(), "{reason:?}");
         }
         other => panic!("unexpected {other:?}"),
     }
@@ -230,7 +230,10 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
         .advance(6.0, |r| assert!(r.theta.is_finite()))
         .unwrap_err();
     match err {
-        SimError::Diverged { reason, .. } => assert!(reason.contains("unstable"), "{reason}"),
+        SimError::Halted {
+            reason: HaltReason::ParallelSingularity { alpha_rad },
+            ..
+        } => assert!(alpha_rad < -1.0, "{alpha_rad}"),
         other => panic!("unexpected {other:?}"),
     }
 }

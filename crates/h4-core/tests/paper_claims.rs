@@ -14,10 +14,9 @@ fn run(controller: ControllerKind, cycle_time_s: f64, saturation: bool) -> Metri
         Params::default(),
         config,
         AdeptCycle::new(cycle_time_s).unwrap(),
-        100,
+        |_| {},
     )
     .unwrap()
-    .metrics
 }
 
 #[test]

@@ -1,11 +1,23 @@
 //! `h4 ik` and `h4 fk`.
 
 use anyhow::{bail, Context};
-use h4_core::{DVec3, DVec4, FkSettings, Params, PlatePose, Robot, WorkingMode};
+use h4_core::{AssemblySide, DVec3, DVec4, FkSettings, Params, PlatePose, Robot, WorkingMode};
+use serde::Serialize;
 
-use super::print_out;
+use crate::output::print_out;
 
-pub fn ik(params: Params, pose: [f64; 4], mode: u8) -> anyhow::Result<()> {
+/// What `h4 ik` answers.
+#[derive(Debug, Serialize)]
+struct IkAnswer {
+    theta_deg: [f64; 4],
+    mode: u8,
+    serial_margin: [f64; 4],
+    cond_a: f64,
+    /// Whether the robot can get to the pose from home (see [`AssemblySide`]).
+    assembly: AssemblySide,
+}
+
+pub fn ik(params: Params, pose: [f64; 4], mode: u8, json: bool) -> anyhow::Result<()> {
     if mode > 15 {
         bail!("working mode must be 0..15, got {mode}");
     }
@@ -16,14 +28,31 @@ pub fn ik(params: Params, pose: [f64; 4], mode: u8) -> anyhow::Result<()> {
         .inverse_kinematics(&pose, mode)
         .context("no inverse kinematic solution")?;
     let m = robot.configuration(theta, &pose).singularity_measures();
-    print_out(&format!(
+    let answer = IkAnswer {
+        theta_deg: theta.to_array().map(f64::to_degrees),
+        mode: mode.index(),
+        serial_margin: m.serial_margin,
+        // Infinite exactly at the parallel singularity: said as a large finite number.
+        cond_a: m.cond_a.min(f64::MAX),
+        assembly: robot.assembly_side(theta, &pose),
+    };
+    if json {
+        return print_out(&serde_json::to_string_pretty(&answer)?);
+    }
+    let mut text = format!(
         "theta_deg: {}\nmode: {}\nserial_margin: {}\ncond_a: {:.1}",
-        fmt4(theta.to_array().map(f64::to_degrees), 4),
-        mode.index(),
-        fmt4(m.serial_margin, 3),
-        m.cond_a
-    ));
-    Ok(())
+        fmt4(answer.theta_deg, 4),
+        answer.mode,
+        fmt4(answer.serial_margin, 3),
+        answer.cond_a
+    );
+    if answer.assembly != AssemblySide::Home {
+        text.push_str(&format!(
+            "\nwarning: the pose is {}",
+            answer.assembly.describe()
+        ));
+    }
+    print_out(&text)
 }
 
 pub fn fk(params: Params, theta_deg: [f64; 4]) -> anyhow::Result<()> {
@@ -43,8 +72,7 @@ pub fn fk(params: Params, theta_deg: [f64; 4]) -> anyhow::Result<()> {
         pose.position.y,
         pose.position.z,
         pose.alpha_rad.to_degrees()
-    ));
-    Ok(())
+    ))
 }
 
 fn fmt4(v: [f64; 4], decimals: usize) -> String {

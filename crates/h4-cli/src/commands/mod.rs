@@ -10,21 +10,20 @@ use anyhow::Context;
 use h4_core::Params;
 
 use crate::cli::{Cli, Command};
+use crate::output::print_out;
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     let params = load_params(cli.params.as_deref())?;
     match cli.command {
-        Command::Params => {
-            print_out(&params.to_json());
-            Ok(())
-        }
+        Command::Params => print_out(&params.to_json()),
         Command::Ik {
             x_m,
             y_m,
             z_m,
             alpha_deg,
             mode,
-        } => kinematics::ik(params, [x_m, y_m, z_m, alpha_deg], mode),
+            json,
+        } => kinematics::ik(params, [x_m, y_m, z_m, alpha_deg], mode, json),
         Command::Fk {
             t1_deg,
             t2_deg,
@@ -43,10 +42,4 @@ fn load_params(path: Option<&Path>) -> anyhow::Result<Params> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read parameter file {}", path.display()))?;
     Params::from_json(&text).with_context(|| format!("in {}", path.display()))
-}
-
-/// Writes a line to stdout (the CLI's output).
-#[allow(clippy::print_stdout)]
-pub(crate) fn print_out(text: &str) {
-    println!("{text}");
 }

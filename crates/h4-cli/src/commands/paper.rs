@@ -4,46 +4,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::Context;
-use h4_core::{ControllerKind, Params, SimConfig, StepRecord};
+use h4_core::{PaperScenario, Params, StepRecord, PAPER_SCENARIOS};
 
-use super::print_out;
 use super::run::{simulate, write_csv, Summary};
 use crate::figures::{write_png, Figure, Panel, Series};
-
-/// One of the paper's scenarios: gains Kp = 100, Kd = 2.5, Kv = 11, ΔT = 1 ms, no torque limit.
-struct Scenario {
-    figure: &'static str,
-    file: &'static str,
-    controller: ControllerKind,
-    cycle_time_s: f64,
-}
-
-const SCENARIOS: [Scenario; 4] = [
-    Scenario {
-        figure: "Fig. 9: PD control",
-        file: "fig09_pd",
-        controller: ControllerKind::Pd,
-        cycle_time_s: 0.84,
-    },
-    Scenario {
-        figure: "Fig. 10: PD with velocity feed-forward",
-        file: "fig10_pd_ff",
-        controller: ControllerKind::PdFeedForward,
-        cycle_time_s: 0.84,
-    },
-    Scenario {
-        figure: "Fig. 11: dynamic control",
-        file: "fig11_dynamic",
-        controller: ControllerKind::Dynamic,
-        cycle_time_s: 0.84,
-    },
-    Scenario {
-        figure: "Fig. 12: dynamic control, cycle time 0.49 s",
-        file: "fig12_dynamic_049",
-        controller: ControllerKind::Dynamic,
-        cycle_time_s: 0.49,
-    },
-];
+use crate::output::print_out;
 
 /// Time series of one run, in plotting units (s, mrad, mm, N·m).
 struct Traces {
@@ -76,30 +41,30 @@ impl Traces {
 pub fn paper(params: &Params, out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut runs = Vec::new();
-    for s in &SCENARIOS {
-        let config = SimConfig {
-            controller: s.controller,
-            gains: params.gains,
-            saturation: false,
-            ..SimConfig::default()
-        };
-        let (records, summary) = simulate(params.clone(), config, s.cycle_time_s, 1)
-            .with_context(|| format!("{} failed", s.figure))?;
+    for s in &PAPER_SCENARIOS {
+        let (records, summary) = simulate(params.clone(), s.config(), s.cycle_time_s, 1)
+            .with_context(|| format!("{} failed", s.label()))?;
         let traces = Traces::new(&records);
-        tracking_figure(s, &traces, &out.join(format!("{}.png", s.file)))?;
-        write_csv(&out.join(format!("{}.csv", s.file)), &records)?;
+        tracking_figure(s, &traces, &out.join(format!("{}.png", s.file_stem)))?;
+        write_csv(&out.join(format!("{}.csv", s.file_stem)), &records)?;
         runs.push((s, traces, summary));
     }
-    torque_figure(&runs, &out.join("fig13_torques.png"))?;
+    let limit = params.limits.max_torque_nm;
+    torque_figure(&runs, limit, &out.join("fig13_torques.png"))?;
     let table = metrics_table(&runs);
     let table_path = out.join("metrics.md");
     std::fs::write(&table_path, &table)
         .with_context(|| format!("cannot write {}", table_path.display()))?;
-    print_out(&table);
-    Ok(())
+    print_out(&table)
 }
 
-fn tracking_figure(s: &Scenario, tr: &Traces, path: &Path) -> anyhow::Result<()> {
+/// "Fig. 10: PD + velocity feed-forward".
+fn figure_title(s: &PaperScenario) -> String {
+    format!("{}: {}", s.label(), s.title)
+}
+
+fn tracking_figure(s: &PaperScenario, tr: &Traces, path: &Path) -> anyhow::Result<()> {
+    let title = figure_title(s);
     let series = |label, y| Series { label, x: &tr.t, y };
     let panel = |title, y_label, series| Panel {
         title,
@@ -109,7 +74,7 @@ fn tracking_figure(s: &Scenario, tr: &Traces, path: &Path) -> anyhow::Result<()>
         ..Panel::default()
     };
     let fig = Figure {
-        title: s.figure,
+        title: &title,
         columns: 2,
         panels: vec![
             panel(
@@ -150,12 +115,19 @@ fn tracking_figure(s: &Scenario, tr: &Traces, path: &Path) -> anyhow::Result<()>
     write_png(&fig, path, 1400, 1000).with_context(|| format!("cannot draw {}", path.display()))
 }
 
-fn torque_figure(runs: &[(&Scenario, Traces, Summary)], path: &Path) -> anyhow::Result<()> {
+fn torque_figure(
+    runs: &[(&PaperScenario, Traces, Summary)],
+    limit_nm: f64,
+    path: &Path,
+) -> anyhow::Result<()> {
     let labels = ["τ1", "τ2", "τ3", "τ4"];
+    let titles: Vec<String> = runs.iter().map(|(s, _, _)| figure_title(s)).collect();
+    let limit_label = format!("motor limit ±{limit_nm} N·m");
     let panels = runs
         .iter()
-        .map(|(s, tr, _)| Panel {
-            title: s.figure,
+        .zip(&titles)
+        .map(|((_, tr, _), title)| Panel {
+            title,
             x_label: "t [s]",
             y_label: "τ [N·m]",
             series: (0..4)
@@ -165,7 +137,7 @@ fn torque_figure(runs: &[(&Scenario, Traces, Summary)], path: &Path) -> anyhow::
                     y: &tr.torque[i],
                 })
                 .collect(),
-            hlines: vec![(14.0, "rated ±14 N·m"), (-14.0, "")],
+            hlines: vec![(limit_nm, limit_label.as_str()), (-limit_nm, "")],
             equal_aspect: false,
         })
         .collect();
@@ -177,7 +149,7 @@ fn torque_figure(runs: &[(&Scenario, Traces, Summary)], path: &Path) -> anyhow::
     write_png(&fig, path, 1400, 1000).with_context(|| format!("cannot draw {}", path.display()))
 }
 
-fn metrics_table(runs: &[(&Scenario, Traces, Summary)]) -> String {
+fn metrics_table(runs: &[(&PaperScenario, Traces, Summary)]) -> String {
     let mut t = String::from(
         "| scenario | Tc [s] | max joint error [mrad] (θ1..θ4) | rms joint error [mrad] | max plate error x / y / z [mm] | peak torque [N·m] | peak speed [rad/s] | wall [ms] |\n|---|---|---|---|---|---|---|---|\n",
     );
@@ -192,7 +164,7 @@ fn metrics_table(runs: &[(&Scenario, Traces, Summary)]) -> String {
         let _ = writeln!(
             t,
             "| {} | {} | {} | {} | {:.3} / {:.3} / {:.3} | {} | {:.2} | {:.1} |",
-            s.figure,
+            figure_title(s),
             s.cycle_time_s,
             list(m.max_joint_error_rad, 1e3, 3),
             list(m.rms_joint_error_rad, 1e3, 3),

@@ -1,13 +1,16 @@
 //! `h4 run`: one Adept cycle, CSV and JSON summary.
 
-use std::io::Write;
+use std::path::Path;
 
-use anyhow::Context;
-use h4_core::{run_cycle, AdeptCycle, ControllerKind, Metrics, Params, SimConfig, StepRecord};
+use anyhow::{bail, Context};
+use h4_core::{
+    run_cycle, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params, SimConfig,
+    StepRecord,
+};
 use serde::Serialize;
 
-use super::print_out;
 use crate::cli::{ControllerArg, OnOff, RunArgs};
+use crate::output::{print_out, Sink};
 
 /// The JSON summary of a run.
 #[derive(Debug, Serialize)]
@@ -15,6 +18,9 @@ pub struct Summary {
     pub controller: &'static str,
     pub cycle_time_s: f64,
     pub saturation: bool,
+    /// The plant's integrator and its fixed step (s).
+    pub integrator: &'static str,
+    pub plant_dt_s: f64,
     #[serde(flatten)]
     pub metrics: Metrics,
     /// Wall time of the simulation itself.
@@ -32,8 +38,8 @@ impl From<ControllerArg> for ControllerKind {
 }
 
 /// Simulation settings from the arguments.
-pub fn config(params: &Params, args: &RunArgs) -> SimConfig {
-    let mut gains = params.gains;
+pub fn config(args: &RunArgs) -> SimConfig {
+    let mut gains = Gains::PAPER;
     gains.kp_per_s = args.kp.unwrap_or(gains.kp_per_s);
     gains.kd = args.kd.unwrap_or(gains.kd);
     gains.kv_nm_per_rad_s = args.kv.unwrap_or(gains.kv_nm_per_rad_s);
@@ -47,7 +53,21 @@ pub fn config(params: &Params, args: &RunArgs) -> SimConfig {
     }
 }
 
-/// Runs one cycle, timing the simulation alone.
+impl Summary {
+    fn new(config: &SimConfig, cycle_time_s: f64, metrics: Metrics, wall_s: f64) -> Self {
+        Self {
+            controller: config.controller.name(),
+            cycle_time_s,
+            saturation: config.saturation,
+            integrator: config.integrator.name(),
+            plant_dt_s: config.plant_dt_s,
+            metrics,
+            wall_s,
+        }
+    }
+}
+
+/// Runs one cycle keeping every `record_every`-th record, timing the simulation alone.
 pub fn simulate(
     params: Params,
     config: SimConfig,
@@ -56,44 +76,79 @@ pub fn simulate(
 ) -> anyhow::Result<(Vec<StepRecord>, Summary)> {
     let cycle = AdeptCycle::new(cycle_time_s)?;
     let start = std::time::Instant::now();
-    let report = run_cycle(params, config, cycle, record_every)?;
+    let report = run_cycle_recorded(params, config, cycle, record_every)?;
     let wall_s = start.elapsed().as_secs_f64();
-    let summary = Summary {
-        controller: config.controller.name(),
-        cycle_time_s,
-        saturation: config.saturation,
-        metrics: report.metrics,
-        wall_s,
-    };
+    let summary = Summary::new(&config, cycle_time_s, report.metrics, wall_s);
     Ok((report.records, summary))
 }
 
+/// Runs one cycle and streams every `record_every`-th record as CSV into `csv` (if any), so
+/// memory does not grow with the run.
+fn simulate_streaming(
+    params: Params,
+    config: SimConfig,
+    args: &RunArgs,
+    mut csv: Option<&mut Sink>,
+) -> anyhow::Result<Summary> {
+    let cycle = AdeptCycle::new(args.cycle_time)?;
+    let every = args.record_every.max(1);
+    if let Some(out) = csv.as_deref_mut() {
+        out.line(StepRecord::CSV_HEADER)?;
+    }
+    let mut write_error = None;
+    let mut k = 0usize;
+    let start = std::time::Instant::now();
+    let metrics = run_cycle(params, config, cycle, |r| {
+        if let (Some(out), None, true) = (csv.as_deref_mut(), &write_error, k % every == 0) {
+            write_error = out.line(&r.csv_row()).err();
+        }
+        k += 1;
+    })?;
+    let wall_s = start.elapsed().as_secs_f64();
+    if let Some(e) = write_error {
+        return Err(e).context("cannot write the CSV");
+    }
+    Ok(Summary::new(&config, args.cycle_time, metrics, wall_s))
+}
+
 pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
-    let config = config(&params, args);
-    let (records, summary) = simulate(params, config, args.cycle_time, args.record_every)?;
-    if let Some(path) = &args.csv {
-        write_csv(path, &records)?;
+    let csv_to_stdout = args.csv.as_deref() == Some(Path::new("-"));
+    let json_to_stdout = args.summary_json.as_deref() == Some("-");
+    if csv_to_stdout && json_to_stdout {
+        bail!("--csv - and --summary-json - cannot both write to stdout");
+    }
+    let config = config(args);
+    let mut csv = args.csv.as_deref().map(Sink::open).transpose()?;
+    let summary = simulate_streaming(params, config, args, csv.as_mut())?;
+    if let Some(out) = csv {
+        out.finish().context("cannot write the CSV")?;
     }
     let json = serde_json::to_string_pretty(&summary)?;
     match args.summary_json.as_deref() {
-        Some("-") => print_out(&json),
+        Some("-") => print_out(&json)?,
         Some(path) => std::fs::write(path, json + "\n")
             .with_context(|| format!("cannot write summary to {path}"))?,
-        None => print_out(&human_summary(&summary)),
+        // The CSV owns stdout: the human summary goes to stderr.
+        None if csv_to_stdout => eprint_summary(&human_summary(&summary)),
+        None => print_out(&human_summary(&summary))?,
     }
     Ok(())
 }
 
-pub fn write_csv(path: &std::path::Path, records: &[StepRecord]) -> anyhow::Result<()> {
-    let file =
-        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-    let mut out = std::io::BufWriter::new(file);
-    writeln!(out, "{}", StepRecord::CSV_HEADER)?;
+/// Writes the paper command's CSV files.
+pub fn write_csv(path: &Path, records: &[StepRecord]) -> anyhow::Result<()> {
+    let mut out = Sink::open(path)?;
+    out.line(StepRecord::CSV_HEADER)?;
     for r in records {
-        writeln!(out, "{}", r.csv_row())?;
+        out.line(&r.csv_row())?;
     }
-    out.flush()?;
-    Ok(())
+    out.finish()
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[allow(clippy::print_stderr)]
+fn eprint_summary(text: &str) {
+    eprintln!("{text}");
 }
 
 fn human_summary(s: &Summary) -> String {

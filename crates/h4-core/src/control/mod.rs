@@ -1,8 +1,10 @@
 //! The motor driver's velocity servo and the three controllers of the paper (§5.2).
 
-use glam::DVec4;
+mod gains;
 
-use crate::params::Gains;
+pub use gains::Gains;
+
+use glam::DVec4;
 
 /// Which velocity command the controller sends the drivers.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -52,7 +52,7 @@ pub enum IkError {
     #[error("the pose is not a finite number")]
     NonFinite,
     /// Eq. (2) has a negative discriminant: the rod cannot span from the arm circle to C_i.
-    #[error("leg {leg} cannot reach: the plate is {:.1} mm {}", .excess_m * 1e3, if *.too_far { "too far" } else { "too close" })]
+    #[error("leg {leg} cannot reach: the plate is {} {}", fmt_length(*.excess_m), if *.too_far { "too far" } else { "too close" })]
     Unreachable {
         /// Leg number 1..=4.
         leg: usize,
@@ -88,12 +88,13 @@ impl Robot {
         let (l, m) = (g.arm_length_m, g.rod_length_m);
         let w = (l * l - m * m + lambda * lambda + rho * rho + mu * mu) / (2.0 * l);
         let discriminant = mu * mu + lambda * lambda - w * w;
-        if discriminant < 0.0 {
+        // NaN too: overflow gives it for poses kilometres away.
+        if discriminant.is_nan() || discriminant < 0.0 {
             // Distance from C_i to the circle swept by B_i, nearest and farthest.
             let q = lambda.hypot(mu);
             let near = (q - l).hypot(rho);
             let far = (q + l).hypot(rho);
-            let (excess_m, too_far) = if near > m {
+            let (excess_m, too_far) = if near > m || !near.is_finite() {
                 (near - m, true)
             } else {
                 ((m - far).max(0.0), false)
@@ -142,6 +143,15 @@ impl Robot {
     }
 }
 
+/// A length for a message: mm with one decimal up to 10 m, then metres in scientific notation.
+fn fmt_length(m: f64) -> String {
+    if m.abs() < 10.0 {
+        format!("{:.1} mm", m * 1e3)
+    } else {
+        format!("{m:.1e} m")
+    }
+}
+
 /// Wraps an angle into (−π, π].
 pub(crate) fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
@@ -166,6 +176,19 @@ mod tests {
             .unwrap();
         for a in theta.to_array() {
             assert!((a.to_degrees() - 36.3).abs() < 0.05, "{}", a.to_degrees());
+        }
+    }
+
+    #[test]
+    fn huge_poses_are_unreachable_not_nan() {
+        let robot = Robot::new(Params::default()).unwrap();
+        for x in [1e300, -1e200, 1e154, 3e5] {
+            let pose = PlatePose::new(DVec3::new(x, 0.0, -0.5), 0.0);
+            let r = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT);
+            assert!(
+                matches!(r, Err(IkError::Unreachable { too_far: true, .. })),
+                "x = {x}: {r:?}"
+            );
         }
     }
 

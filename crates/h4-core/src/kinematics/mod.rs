@@ -1,5 +1,6 @@
 //! Kinematics of the H4: geometry, inverse and forward position, velocity and singularities.
 
+mod assembly;
 mod configuration;
 mod fk;
 mod ik;
@@ -7,6 +8,7 @@ mod robot;
 mod singularity;
 mod workspace;
 
+pub use assembly::AssemblySide;
 pub use configuration::{Configuration, SingularityError};
 pub use fk::{FkError, FkSettings};
 pub use ik::{Branch, IkError, WorkingMode};

@@ -5,7 +5,8 @@
 
 use crate::pose::PlatePose;
 
-/// Everything that defines one simulated H4: geometry, masses, limits, friction and gains.
+/// Everything that defines one simulated H4: geometry, masses, limits and friction. (The
+/// controller's gains belong to the run: [`crate::SimConfig`].)
 #[derive(Clone, Debug, Default, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
@@ -14,7 +15,6 @@ pub struct Params {
     pub inertia: Inertia,
     pub limits: Limits,
     pub friction: Friction,
-    pub gains: Gains,
 }
 
 /// Lengths and the layout of the motors and traveling plate. Metres and radians.
@@ -28,7 +28,8 @@ pub struct Geometry {
     pub arm_length_m: f64,
     /// Rod length M (paper: 0.48 m).
     pub rod_length_m: f64,
-    /// Spacing of the two rods of a parallelogram along the motor axis (visual only; 0.06 m).
+    /// Spacing of the two rods of a parallelogram along the motor axis (0.06 m). The reduced
+    /// model treats each pair as one rod on the pair's centre line; the renderer draws both.
     pub rod_spacing_m: f64,
     /// Half length d of the central bar: D1,2 = O_t ± d·u(α) (assumption: 0.07 m).
     pub joint_offset_m: f64,
@@ -96,21 +97,6 @@ pub struct Friction {
     pub coulomb_smoothing_rad_s: f64,
 }
 
-/// Control gains and sample period (paper section 5.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
-pub struct Gains {
-    /// Position gain Kp (paper: 100 s⁻¹).
-    pub kp_per_s: f64,
-    /// Velocity gain Kd (paper: 2.5, dimensionless).
-    pub kd: f64,
-    /// Driver velocity-servo gain Kv (paper: 11 N·m/(rad/s)).
-    pub kv_nm_per_rad_s: f64,
-    /// Controller sample period ΔT (1 ms).
-    pub sample_period_s: f64,
-}
-
 impl Default for Geometry {
     fn default() -> Self {
         Self {
@@ -164,22 +150,6 @@ impl Default for Friction {
     }
 }
 
-impl Default for Gains {
-    fn default() -> Self {
-        Self::PAPER
-    }
-}
-
-impl Gains {
-    /// The paper's gains: Kp = 100 s⁻¹, Kd = 2.5, Kv = 11 N·m/(rad/s), ΔT = 1 ms.
-    pub const PAPER: Self = Self {
-        kp_per_s: 100.0,
-        kd: 2.5,
-        kv_nm_per_rad_s: 11.0,
-        sample_period_s: 1e-3,
-    };
-}
-
 impl Inertia {
     /// Mass of one leg's two rods (pipes and rings): 2 × 48 g by default.
     pub fn leg_mass_kg(&self) -> f64 {
@@ -194,4 +164,5 @@ impl Inertia {
 
 mod validate;
 
+pub(crate) use validate::check_in;
 pub use validate::ParamsError;

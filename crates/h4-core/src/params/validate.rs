@@ -1,4 +1,7 @@
-//! Validation of [`Params`]: finite, positive where physical, sane arm range, reachable home.
+//! Validation of [`Params`]: every field finite and inside a physical range, a sane arm range,
+//! a reachable home.
+
+use core::ops::RangeInclusive;
 
 use super::Params;
 use crate::kinematics::{IkError, Robot, WorkingMode};
@@ -6,22 +9,58 @@ use crate::kinematics::{IkError, Robot, WorkingMode};
 /// A parameter set that cannot describe a working H4. Each names the field and the value.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ParamsError {
-    #[error("{field} must be a finite number, got {value}")]
+    #[error("{field} must be a finite number, got {value:?}")]
     NotFinite { field: &'static str, value: f64 },
-    #[error("{field} must be greater than zero, got {value}")]
-    NotPositive { field: &'static str, value: f64 },
-    #[error("{field} must not be negative, got {value}")]
-    Negative { field: &'static str, value: f64 },
+    #[error("{field} must be in [{min:?}, {max:?}], got {value:?}")]
+    OutOfRange {
+        field: &'static str,
+        value: f64,
+        min: f64,
+        max: f64,
+    },
     #[error("arm range [{min_deg:.1}°, {max_deg:.1}°] is not sane: {reason}")]
     ArmRange {
         min_deg: f64,
         max_deg: f64,
         reason: &'static str,
     },
-    #[error("home pose is not reachable: {0}")]
-    UnreachableHome(IkError),
+    #[error("home pose is not reachable")]
+    UnreachableHome(#[source] IkError),
     #[error("parameter file is not valid JSON for H4 parameters: {0}")]
     Json(String),
+}
+
+/// Lengths (m) a lab-sized H4 can have: 1 mm to 10 m.
+const LENGTH_M: RangeInclusive<f64> = 1e-3..=10.0;
+/// Offsets (m) that may be zero.
+const OFFSET_M: RangeInclusive<f64> = 0.0..=10.0;
+/// Home position coordinates (m).
+const POSITION_M: RangeInclusive<f64> = -10.0..=10.0;
+/// Angles (rad): ±180°.
+const ANGLE_RAD: RangeInclusive<f64> = -std::f64::consts::PI..=std::f64::consts::PI;
+/// Inertias that must be positive (kg·m²).
+const INERTIA_KGM2: RangeInclusive<f64> = 1e-8..=100.0;
+/// Masses that may be zero (kg).
+const MASS_KG: RangeInclusive<f64> = 0.0..=1_000.0;
+
+/// `value` is finite and inside `range`.
+pub(crate) fn check_in(
+    field: &'static str,
+    value: f64,
+    range: &RangeInclusive<f64>,
+) -> Result<(), ParamsError> {
+    if !value.is_finite() {
+        return Err(ParamsError::NotFinite { field, value });
+    }
+    if !range.contains(&value) {
+        return Err(ParamsError::OutOfRange {
+            field,
+            value,
+            min: *range.start(),
+            max: *range.end(),
+        });
+    }
+    Ok(())
 }
 
 impl Params {
@@ -30,77 +69,85 @@ impl Params {
         self.validate_with(&Robot::new_unchecked(self.clone()))
     }
 
-    pub(crate) fn validate_with(&self, robot: &Robot) -> Result<(), ParamsError> {
+    /// Every field with the range it must lie in.
+    fn bounded_fields(&self) -> [(&'static str, f64, RangeInclusive<f64>); 28] {
         let g = &self.geometry;
         let i = &self.inertia;
         let l = &self.limits;
         let f = &self.friction;
-        let k = &self.gains;
-        let positive = [
-            ("geometry.motor_radius_m", g.motor_radius_m),
-            ("geometry.arm_length_m", g.arm_length_m),
-            ("geometry.rod_length_m", g.rod_length_m),
-            ("geometry.tool_ratio", g.tool_ratio),
-            ("inertia.arm_inertia_kgm2", i.arm_inertia_kgm2),
-            ("inertia.motor_inertia_kgm2", i.motor_inertia_kgm2),
-            ("inertia.central_bar_mass_kg", i.central_bar_mass_kg),
+        [
+            ("geometry.motor_radius_m", g.motor_radius_m, LENGTH_M),
+            ("geometry.arm_length_m", g.arm_length_m, LENGTH_M),
+            ("geometry.rod_length_m", g.rod_length_m, LENGTH_M),
+            ("geometry.rod_spacing_m", g.rod_spacing_m, 0.0..=1.0),
+            ("geometry.joint_offset_m", g.joint_offset_m, OFFSET_M),
+            (
+                "geometry.attachment_offset_m",
+                g.attachment_offset_m,
+                OFFSET_M,
+            ),
+            ("geometry.tool_ratio", g.tool_ratio, 0.01..=100.0),
+            ("geometry.home.position.x", g.home.position.x, POSITION_M),
+            ("geometry.home.position.y", g.home.position.y, POSITION_M),
+            ("geometry.home.position.z", g.home.position.z, POSITION_M),
+            ("geometry.home.alpha_rad", g.home.alpha_rad, ANGLE_RAD),
+            ("inertia.arm_inertia_kgm2", i.arm_inertia_kgm2, INERTIA_KGM2),
+            ("inertia.arm_mass_kg", i.arm_mass_kg, MASS_KG),
+            ("inertia.rod_pipe_mass_kg", i.rod_pipe_mass_kg, MASS_KG),
+            ("inertia.rod_ring_mass_kg", i.rod_ring_mass_kg, MASS_KG),
+            (
+                "inertia.motor_inertia_kgm2",
+                i.motor_inertia_kgm2,
+                INERTIA_KGM2,
+            ),
+            (
+                "inertia.central_bar_mass_kg",
+                i.central_bar_mass_kg,
+                1e-4..=1_000.0,
+            ),
             (
                 "inertia.central_bar_inertia_kgm2",
                 i.central_bar_inertia_kgm2,
+                INERTIA_KGM2,
             ),
-            ("limits.max_torque_nm", l.max_torque_nm),
-            ("limits.rated_speed_rad_s", l.rated_speed_rad_s),
+            (
+                "inertia.lateral_bar_mass_kg",
+                i.lateral_bar_mass_kg,
+                MASS_KG,
+            ),
+            ("inertia.payload_kg", i.payload_kg, 0.0..=100.0),
+            ("inertia.gravity_m_s2", i.gravity_m_s2, 0.0..=100.0),
+            ("limits.arm_min_rad", l.arm_min_rad, ANGLE_RAD),
+            ("limits.arm_max_rad", l.arm_max_rad, ANGLE_RAD),
+            ("limits.max_torque_nm", l.max_torque_nm, 1e-3..=1e4),
+            ("limits.rated_speed_rad_s", l.rated_speed_rad_s, 1e-3..=1e4),
+            (
+                "friction.viscous_nm_per_rad_s",
+                f.viscous_nm_per_rad_s,
+                0.0..=100.0,
+            ),
+            ("friction.coulomb_nm", f.coulomb_nm, 0.0..=100.0),
             (
                 "friction.coulomb_smoothing_rad_s",
                 f.coulomb_smoothing_rad_s,
+                1e-4..=100.0,
             ),
-            ("gains.kv_nm_per_rad_s", k.kv_nm_per_rad_s),
-            ("gains.sample_period_s", k.sample_period_s),
-        ];
-        let non_negative = [
-            ("geometry.rod_spacing_m", g.rod_spacing_m),
-            ("geometry.joint_offset_m", g.joint_offset_m),
-            ("geometry.attachment_offset_m", g.attachment_offset_m),
-            ("inertia.arm_mass_kg", i.arm_mass_kg),
-            ("inertia.rod_pipe_mass_kg", i.rod_pipe_mass_kg),
-            ("inertia.rod_ring_mass_kg", i.rod_ring_mass_kg),
-            ("inertia.lateral_bar_mass_kg", i.lateral_bar_mass_kg),
-            ("inertia.payload_kg", i.payload_kg),
-            ("inertia.gravity_m_s2", i.gravity_m_s2),
-            ("friction.viscous_nm_per_rad_s", f.viscous_nm_per_rad_s),
-            ("friction.coulomb_nm", f.coulomb_nm),
-            ("gains.kp_per_s", k.kp_per_s),
-            ("gains.kd", k.kd),
-        ];
-        let finite = [
-            ("geometry.home.position.x", g.home.position.x),
-            ("geometry.home.position.y", g.home.position.y),
-            ("geometry.home.position.z", g.home.position.z),
-            ("geometry.home.alpha_rad", g.home.alpha_rad),
-            ("limits.arm_min_rad", l.arm_min_rad),
-            ("limits.arm_max_rad", l.arm_max_rad),
-        ];
-        for (field, value) in positive.iter().chain(&non_negative).chain(&finite) {
-            if !value.is_finite() {
-                return Err(ParamsError::NotFinite {
-                    field,
-                    value: *value,
-                });
-            }
-        }
-        if let Some((field, value)) = positive.iter().find(|(_, v)| *v <= 0.0) {
-            return Err(ParamsError::NotPositive {
+        ]
+    }
+
+    pub(crate) fn validate_with(&self, robot: &Robot) -> Result<(), ParamsError> {
+        let fields = self.bounded_fields();
+        // Non-finite first, so a NaN anywhere is named as such rather than as out of range.
+        if let Some((field, value, _)) = fields.iter().find(|(_, v, _)| !v.is_finite()) {
+            return Err(ParamsError::NotFinite {
                 field,
                 value: *value,
             });
         }
-        if let Some((field, value)) = non_negative.iter().find(|(_, v)| *v < 0.0) {
-            return Err(ParamsError::Negative {
-                field,
-                value: *value,
-            });
+        for (field, value, range) in &fields {
+            check_in(field, *value, range)?;
         }
-        k.validate()?;
+        let l = &self.limits;
         let range = |reason| ParamsError::ArmRange {
             min_deg: l.arm_min_rad.to_degrees(),
             max_deg: l.arm_max_rad.to_degrees(),
@@ -112,11 +159,8 @@ impl Params {
         if l.arm_max_rad - l.arm_min_rad > std::f64::consts::PI * 1.5 {
             return Err(range("a range over 270° lets the arm hit the base"));
         }
-        if l.arm_min_rad < -std::f64::consts::PI || l.arm_max_rad > std::f64::consts::PI {
-            return Err(range("stops must lie within ±180°"));
-        }
         robot
-            .inverse_kinematics(&g.home, WorkingMode::ELBOW_OUT)
+            .inverse_kinematics(&self.geometry.home, WorkingMode::ELBOW_OUT)
             .map_err(ParamsError::UnreachableHome)?;
         Ok(())
     }
@@ -134,36 +178,6 @@ impl Params {
     #[cfg(feature = "serde")]
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
-    }
-}
-
-impl super::Gains {
-    /// Gains must be finite, Kp, Kd ≥ 0, Kv > 0 and ΔT in (0, 0.1] s.
-    pub fn validate(&self) -> Result<(), ParamsError> {
-        let fields = [
-            ("gains.kp_per_s", self.kp_per_s, false),
-            ("gains.kd", self.kd, false),
-            ("gains.kv_nm_per_rad_s", self.kv_nm_per_rad_s, true),
-            ("gains.sample_period_s", self.sample_period_s, true),
-        ];
-        for (field, value, strictly) in fields {
-            if !value.is_finite() {
-                return Err(ParamsError::NotFinite { field, value });
-            }
-            if strictly && value <= 0.0 {
-                return Err(ParamsError::NotPositive { field, value });
-            }
-            if value < 0.0 {
-                return Err(ParamsError::Negative { field, value });
-            }
-        }
-        if self.sample_period_s > 0.1 {
-            return Err(ParamsError::NotPositive {
-                field: "gains.sample_period_s (at most 0.1 s)",
-                value: self.sample_period_s,
-            });
-        }
-        Ok(())
     }
 }
 
@@ -187,8 +201,35 @@ mod tests {
         assert!(e.to_string().contains("-1"), "{e}");
         let e = Params::from_json(r#"{"geometry": {"arm_length_m": "long"}}"#).unwrap_err();
         assert!(matches!(e, ParamsError::Json(_)), "{e}");
-        let e = Params::from_json(r#"{"gains": {"kp": 3}}"#).unwrap_err();
-        assert!(e.to_string().contains("kp"), "{e}");
+        let e = Params::from_json(r#"{"limits": {"torque": 3}}"#).unwrap_err();
+        assert!(e.to_string().contains("torque"), "{e}");
+    }
+
+    #[test]
+    fn huge_and_tiny_values_are_out_of_range_not_accepted() {
+        let e = Params::from_json(r#"{"geometry": {"arm_length_m": 1e308}}"#).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ParamsError::OutOfRange {
+                    field: "geometry.arm_length_m",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = Params::from_json(r#"{"inertia": {"motor_inertia_kgm2": 1e-300}}"#).unwrap_err();
+        assert!(e.to_string().contains("motor_inertia"), "{e}");
+    }
+
+    #[test]
+    fn gains_report_their_range() {
+        let gains = crate::Gains {
+            sample_period_s: 0.5,
+            ..crate::Gains::PAPER
+        };
+        let e = gains.validate().unwrap_err();
+        assert!(e.to_string().contains("must be in [0.0001, 0.02]"), "{e}");
     }
 
     #[test]

@@ -2,8 +2,8 @@
 
 use glam::DVec4;
 
-use crate::dynamics::{MotionKinematics, Plant};
-use crate::kinematics::{Configuration, FkSettings, Robot};
+use crate::dynamics::{MotionKinematics, Plant, PlantError};
+use crate::kinematics::{Configuration, FkError, FkSettings, Robot, SingularityError};
 use crate::pose::PlatePose;
 
 /// Plant state: motor angles and speeds, and the plate pose they close on.
@@ -26,9 +26,27 @@ pub enum Integrator {
     SemiImplicitEuler,
 }
 
-/// Why a step failed: forward kinematics, a singular configuration or a singular mass matrix.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StepFailure(pub String);
+impl Integrator {
+    /// Short name, as in the CLI's summary: `rk4`, `semi-implicit-euler`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rk4 => "rk4",
+            Self::SemiImplicitEuler => "semi-implicit-euler",
+        }
+    }
+}
+
+/// Why a plant step failed: the plate could not be closed, the velocity model is singular, or
+/// the mass matrix cannot be solved.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum StepFailure {
+    #[error("the plate cannot be closed on the motor angles")]
+    ForwardKinematics(#[from] FkError),
+    #[error("the velocity model cannot be inverted")]
+    Singular(#[from] SingularityError),
+    #[error("the plant's equations of motion cannot be solved")]
+    Plant(#[from] PlantError),
+}
 
 fn solve_fk(
     robot: &Robot,
@@ -39,7 +57,7 @@ fn solve_fk(
 ) -> Result<Configuration, StepFailure> {
     robot
         .forward_configuration_near(theta, guess, nearby, fk)
-        .map_err(|e| StepFailure(e.to_string()))
+        .map_err(StepFailure::ForwardKinematics)
 }
 
 /// θ̈, the pose and the plate twist at a closed configuration; `torque` gives τ from (θ, θ̇).
@@ -51,12 +69,11 @@ fn acceleration(
 ) -> Result<(DVec4, PlatePose, DVec4), StepFailure> {
     let theta = configuration.theta;
     let pose = configuration.pose;
-    let motion =
-        MotionKinematics::new(configuration, theta_dot).map_err(|e| StepFailure(e.to_string()))?;
+    let motion = MotionKinematics::new(configuration, theta_dot).map_err(StepFailure::Singular)?;
     let tau = torque(theta, theta_dot);
     let acc = plant
         .forward_dynamics(&motion, tau, DVec4::ZERO)
-        .map_err(|e| StepFailure(e.to_string()))?;
+        .map_err(StepFailure::Plant)?;
     Ok((acc, pose, motion.twist))
 }
 
@@ -71,7 +88,7 @@ pub fn integrate_step(
 ) -> Result<PlantState, StepFailure> {
     let start = robot
         .forward_configuration(state.theta, &state.pose, &FkSettings::default())
-        .map_err(|e| StepFailure(e.to_string()))?;
+        .map_err(StepFailure::ForwardKinematics)?;
     integrate_from(robot, plant, state, start, dt_s, integrator, torque).map(|(s, _)| s)
 }
 

@@ -1,14 +1,16 @@
 //! Deterministic fixed-step simulation of plant, drivers and sampled controller.
 
 mod batch;
+mod error;
 mod integrator;
 mod interpolation;
 mod metrics;
 mod record;
 mod simulator;
 
-pub use batch::{run_cycle, RunReport};
+pub use batch::{run_cycle, run_cycle_recorded, RunReport};
+pub use error::{HaltReason, SimError};
 pub use integrator::{integrate_step, Integrator, PlantState, StepFailure};
 pub use metrics::Metrics;
 pub use record::StepRecord;
-pub use simulator::{SimConfig, SimError, Simulation};
+pub use simulator::{SimConfig, Simulation};

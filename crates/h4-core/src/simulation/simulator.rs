@@ -3,17 +3,17 @@
 
 use glam::DVec4;
 
+use super::error::{HaltReason, SimError};
 use super::integrator::{integrate_from, Integrator, PlantState};
 use super::interpolation::JointInterpolant;
 use super::StepRecord;
+use crate::control::Gains;
 use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
 use crate::dynamics::{Plant, PlantOptions, SimplifiedModel};
 use crate::kinematics::{Configuration, Robot, WorkingMode};
-use crate::params::{Gains, Params, ParamsError};
+use crate::params::Params;
 use crate::pose::PlatePose;
-use crate::trajectory::{
-    CartesianSample, JointReference, PlateTrajectory, PointToPoint, ReferenceError,
-};
+use crate::trajectory::{CartesianSample, JointReference, PlateTrajectory, PointToPoint};
 
 /// Tracking error beyond which the run is declared unstable (rad).
 const RUNAWAY_ERROR_RAD: f64 = 0.5;
@@ -38,7 +38,8 @@ pub struct SimConfig {
     pub gains: Gains,
     /// Clip the driver torque at ±max torque.
     pub saturation: bool,
-    /// Plant integration step (1e-4 s).
+    /// Plant integration step (1e-4 s), in [`SimConfig::PLANT_STEP_RANGE_S`], no longer than ΔT
+    /// nor than [`SimConfig::stable_plant_step_s`].
     pub plant_dt_s: f64,
     pub integrator: Integrator,
     pub plant: PlantOptions,
@@ -57,25 +58,6 @@ impl Default for SimConfig {
             working_mode: WorkingMode::ELBOW_OUT,
         }
     }
-}
-
-/// Why the simulation cannot start or go on.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum SimError {
-    #[error(transparent)]
-    Params(#[from] ParamsError),
-    #[error("plant step must be in (0, {max_s}] s and no longer than ΔT, got {value_s} s")]
-    PlantStep { value_s: f64, max_s: f64 },
-    #[error("the trajectory leaves the workspace at t = {t_s:.3} s: {source}")]
-    Unreachable {
-        t_s: f64,
-        #[source]
-        source: ReferenceError,
-    },
-    #[error("the target is out of reach: {0}")]
-    TargetUnreachable(ReferenceError),
-    #[error("the simulation stopped at t = {t_s:.4} s: {reason}")]
-    Diverged { t_s: f64, reason: String },
 }
 
 /// A running simulation of the H4 under one of the paper's controllers.
@@ -109,7 +91,7 @@ impl Simulation {
         trajectory: PlateTrajectory,
     ) -> Result<Self, SimError> {
         let robot = Robot::new(params)?;
-        check_config(&config)?;
+        config.validate(robot.params())?;
         check_reachable(&robot, &trajectory, config.working_mode)?;
         let start = robot
             .joint_reference(&trajectory.sample(0.0), config.working_mode)
@@ -204,19 +186,14 @@ impl Simulation {
             .joint_reference(&CartesianSample::at_rest(target), self.config.working_mode)
             .map_err(SimError::TargetUnreachable)?;
         let from = self.desired_at(self.time_s).pose;
-        let p2p = PointToPoint::with_speed_limits(from, target, 0.8, 4.0, 0.15).map_err(|e| {
-            SimError::Diverged {
-                t_s: self.time_s,
-                reason: e.to_string(),
-            }
-        })?;
+        let p2p = PointToPoint::with_speed_limits(from, target, 0.8, 4.0, 0.15)?;
         self.set_trajectory(PlateTrajectory::Move(p2p))
     }
 
     /// Switches controller, gains, saturation or plant step (validated; takes effect at the
     /// next step). Plant options take effect at once.
     pub fn set_config(&mut self, config: SimConfig) -> Result<(), SimError> {
-        check_config(&config)?;
+        config.validate(self.robot.params())?;
         if config.working_mode != self.config.working_mode {
             check_reachable(&self.robot, &self.trajectory, config.working_mode)?;
         }
@@ -240,6 +217,7 @@ impl Simulation {
             return Ok(());
         }
         let robot = Robot::new(params)?;
+        self.config.validate(robot.params())?;
         check_reachable(&robot, &self.trajectory, self.config.working_mode)?;
         self.plant = Plant::new(robot.params(), self.config.plant);
         self.model = SimplifiedModel::new(robot.params());
@@ -254,10 +232,7 @@ impl Simulation {
     fn reference_at(&self, t_s: f64) -> Result<JointReference, SimError> {
         self.robot
             .joint_reference(&self.desired_at(t_s), self.config.working_mode)
-            .map_err(|e| SimError::Diverged {
-                t_s,
-                reason: format!("the desired trajectory has no joint reference: {e}"),
-            })
+            .map_err(|e| halted(t_s, e.into()))
     }
 
     /// Samples the controller at the current time and holds its command.
@@ -279,10 +254,7 @@ impl Simulation {
                     now.theta_ddot,
                     DVec4::ZERO,
                 )
-                .map_err(|e| SimError::Diverged {
-                    t_s: self.time_s,
-                    reason: e.to_string(),
-                })?
+                .map_err(|e| halted(self.time_s, HaltReason::Model(e)))?
         } else {
             DVec4::ZERO
         };
@@ -360,13 +332,7 @@ impl Simulation {
                 out.torque
             },
         )
-        .map_err(|e| SimError::Diverged {
-            t_s: self.time_s + dt,
-            reason: format!(
-                "the robot was driven into a singularity where the plate cannot be solved ({}): the loop is unstable (check the gains, ΔT and the torque limit)",
-                e.0
-            ),
-        })?;
+        .map_err(|e| halted(self.time_s + dt, e.into()))?;
         self.time_s += dt;
         self.state = next;
         self.configuration = configuration;
@@ -404,51 +370,8 @@ impl Simulation {
 
     fn check_runaway(&self) -> Result<(), SimError> {
         let r = &self.last;
-        let fail = |reason: String| Err(SimError::Diverged { t_s: r.t_s, reason });
-        if !(r.theta.is_finite() && r.theta_dot.is_finite() && r.pose.is_finite()) {
-            return fail("the state is no longer a finite number".into());
-        }
-        if self.configuration.parallel_ratio() < HALT_PARALLEL_RATIO {
-            return fail(format!(
-                "the plate turned into the parallel singularity (α = {:.0}°): the loop is unstable (check the gains, ΔT and the torque limit)",
-                r.pose.alpha_rad.to_degrees()
-            ));
-        }
-        let limits = &self.robot.params().limits;
-        for i in 0..4 {
-            let e = r.joint_error()[i];
-            if e.abs() > RUNAWAY_ERROR_RAD {
-                return fail(format!(
-                    "motor {} is {:.0}° off its reference: the loop is unstable (check the gains, ΔT and the torque limit)",
-                    i + 1,
-                    e.abs().to_degrees()
-                ));
-            }
-            let w = r.theta_dot[i].abs();
-            if w > RUNAWAY_SPEED_FACTOR * limits.rated_speed_rad_s {
-                return fail(format!(
-                    "motor {} spins at {w:.0} rad/s, over {RUNAWAY_SPEED_FACTOR}× the rated speed: the loop is unstable",
-                    i + 1
-                ));
-            }
-            if self.configuration.serial_margins()[i] < HALT_SERIAL_MARGIN {
-                return fail(format!(
-                    "leg {} stretched into a serial singularity (arm and rod aligned): the loop is unstable (check the gains, ΔT and the torque limit)",
-                    i + 1
-                ));
-            }
-            let th = r.theta[i];
-            if th < limits.arm_min_rad - STOP_OVERTRAVEL_RAD
-                || th > limits.arm_max_rad + STOP_OVERTRAVEL_RAD
-            {
-                return fail(format!(
-                    "arm {} hit its mechanical stop at {:.1}°",
-                    i + 1,
-                    th.to_degrees()
-                ));
-            }
-        }
-        Ok(())
+        runaway(r, &self.configuration, self.robot.params())
+            .map_or(Ok(()), |reason| Err(halted(r.t_s, reason)))
     }
 
     fn record_at_rest(&self, start: &JointReference) -> StepRecord {
@@ -458,6 +381,51 @@ impl Simulation {
             ..rest_record(&self.state)
         }
     }
+}
+
+fn halted(t_s: f64, reason: HaltReason) -> SimError {
+    SimError::Halted { t_s, reason }
+}
+
+/// The first sign, if any, that the run has left the region where it can go on.
+fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Option<HaltReason> {
+    if !(r.theta.is_finite() && r.theta_dot.is_finite() && r.pose.is_finite()) {
+        return Some(HaltReason::NonFinite);
+    }
+    if configuration.parallel_ratio() < HALT_PARALLEL_RATIO {
+        return Some(HaltReason::ParallelSingularity {
+            alpha_rad: r.pose.alpha_rad,
+        });
+    }
+    let limits = &params.limits;
+    let error = r.joint_error();
+    (0..4).find_map(|i| {
+        let speed = r.theta_dot[i].abs();
+        let angle = r.theta[i];
+        if error[i].abs() > RUNAWAY_ERROR_RAD {
+            Some(HaltReason::JointRunaway {
+                motor: i + 1,
+                error_rad: error[i],
+            })
+        } else if speed > RUNAWAY_SPEED_FACTOR * limits.rated_speed_rad_s {
+            Some(HaltReason::OverSpeed {
+                motor: i + 1,
+                speed_rad_s: speed,
+                factor: RUNAWAY_SPEED_FACTOR,
+            })
+        } else if configuration.serial_margins()[i] < HALT_SERIAL_MARGIN {
+            Some(HaltReason::SerialSingularity { leg: i + 1 })
+        } else if angle < limits.arm_min_rad - STOP_OVERTRAVEL_RAD
+            || angle > limits.arm_max_rad + STOP_OVERTRAVEL_RAD
+        {
+            Some(HaltReason::ArmStop {
+                arm: i + 1,
+                angle_rad: angle,
+            })
+        } else {
+            None
+        }
+    })
 }
 
 fn rest_record(state: &PlantState) -> StepRecord {
@@ -478,16 +446,54 @@ fn rest_record(state: &PlantState) -> StepRecord {
     }
 }
 
-fn check_config(config: &SimConfig) -> Result<(), SimError> {
-    config.gains.validate()?;
-    let max_s = config.gains.sample_period_s.min(0.01);
-    if !(config.plant_dt_s.is_finite() && config.plant_dt_s > 0.0 && config.plant_dt_s <= max_s) {
-        return Err(SimError::PlantStep {
-            value_s: config.plant_dt_s,
-            max_s,
-        });
+impl SimConfig {
+    /// Plant steps accepted (s): 10 µs to 10 ms (and never longer than ΔT).
+    pub const PLANT_STEP_RANGE_S: core::ops::RangeInclusive<f64> = 1e-5..=1e-2;
+    /// |h·λ| kept below this on the fastest decay rate λ; explicit RK4 is stable to 2.78 on the
+    /// negative real axis, semi-implicit Euler to 2.
+    const STABILITY_FACTOR: f64 = 1.5;
+
+    /// The longest plant step that integrates the stiffest decay of the drive stably: the servo
+    /// Kv (eq. 6), viscous friction and the Coulomb smoothing slope act as a damping of at most
+    /// (Kv + c + τc/ε) on an inertia of at least i_mot + I_arm (the rods and plate only add
+    /// inertia), so λ ≤ (Kv + c + τc/ε)/(i_mot + I_arm).
+    pub fn stable_plant_step_s(&self, params: &Params) -> f64 {
+        let f = &params.friction;
+        let i = &params.inertia;
+        let mut damping = self.gains.kv_nm_per_rad_s;
+        if self.plant.friction {
+            damping += f.viscous_nm_per_rad_s + f.coulomb_nm / f.coulomb_smoothing_rad_s;
+        }
+        let rate = damping / (i.motor_inertia_kgm2 + i.arm_inertia_kgm2);
+        let factor = match self.integrator {
+            Integrator::Rk4 => Self::STABILITY_FACTOR,
+            Integrator::SemiImplicitEuler => Self::STABILITY_FACTOR * 2.0 / 2.78,
+        };
+        factor / rate
     }
-    Ok(())
+
+    /// Gains in range; plant step in range, not longer than ΔT, and stable for the drive.
+    pub fn validate(&self, params: &Params) -> Result<(), SimError> {
+        self.gains.validate()?;
+        let range = &Self::PLANT_STEP_RANGE_S;
+        let max_s = self.gains.sample_period_s.min(*range.end());
+        let dt = self.plant_dt_s;
+        if !(dt.is_finite() && dt >= *range.start() && dt <= max_s) {
+            return Err(SimError::PlantStep {
+                value_s: dt,
+                min_s: *range.start(),
+                max_s,
+            });
+        }
+        let stable_s = self.stable_plant_step_s(params);
+        if dt > stable_s {
+            return Err(SimError::TooStiff {
+                value_s: dt,
+                max_s: stable_s,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Checks that the trajectory stays reachable, sampled finely over one pass.

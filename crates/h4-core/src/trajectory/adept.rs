@@ -49,13 +49,18 @@ impl AdeptCycle {
         self.cycle_time_s
     }
 
-    /// Changes Tc; it must exceed the two dwells.
+    /// Longest accepted cycle time (s): a run's length, and so its cost, is bounded by it.
+    pub const MAX_CYCLE_TIME_S: f64 = 10.0;
+
+    /// Changes Tc; it must exceed the two dwells and be at most [`Self::MAX_CYCLE_TIME_S`].
     pub fn set_cycle_time(&mut self, cycle_time_s: f64) -> Result<(), TrajectoryError> {
         let min_s = 2.0 * self.dwell_s;
-        if !cycle_time_s.is_finite() || cycle_time_s <= min_s {
+        let in_range = cycle_time_s > min_s && cycle_time_s <= Self::MAX_CYCLE_TIME_S;
+        if !in_range {
             return Err(TrajectoryError::CycleTime {
                 value_s: cycle_time_s,
                 min_s,
+                max_s: Self::MAX_CYCLE_TIME_S,
             });
         }
         self.cycle_time_s = cycle_time_s;

@@ -36,9 +36,13 @@ impl CartesianSample {
 /// A trajectory parameter that cannot be used.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum TrajectoryError {
-    #[error("cycle time must be longer than the two dwells ({min_s} s), got {value_s} s")]
-    CycleTime { value_s: f64, min_s: f64 },
-    #[error("{field} must be finite and in range, got {value}")]
+    #[error("cycle time must be longer than the two dwells ({min_s:?} s) and at most {max_s:?} s, got {value_s:?} s")]
+    CycleTime {
+        value_s: f64,
+        min_s: f64,
+        max_s: f64,
+    },
+    #[error("{field} must be finite and in range, got {value:?}")]
     Invalid { field: &'static str, value: f64 },
 }
 
