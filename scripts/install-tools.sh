@@ -5,7 +5,8 @@
 #   bash scripts/install-tools.sh               # everything
 #   bash scripts/install-tools.sh --no-browser  # skip Debian's chromium (enough to build and serve)
 #
-# - rustup: the wasm32-unknown-unknown target, rustfmt and clippy;
+# - rustup: the toolchain pinned in rust-toolchain.toml, its wasm32-unknown-unknown target,
+#   rustfmt and clippy;
 # - cargo install: trunk 0.21.14 (--locked), wasm-bindgen-cli at the version of the
 #   wasm-bindgen crate in Cargo.lock (without --locked: one of its locked dependencies is
 #   missing from the registry);
@@ -32,6 +33,23 @@ installed=()
 
 command -v rustup >/dev/null || die "rustup not found (the machine's Rust toolchain comes with it)"
 command -v cargo >/dev/null || die "cargo not found"
+
+# --- the pinned toolchain (rust-toolchain.toml) -------------------------------------------
+# Every cargo call in this directory needs it. When the machine's stable toolchain is that
+# version, link it under the pinned name (nothing to download); otherwise install it.
+PINNED="$(sed -n 's/^channel *= *"\(.*\)"/\1/p' rust-toolchain.toml)"
+[ -n "$PINNED" ] || die "no channel in rust-toolchain.toml"
+if ! rustup toolchain list | grep -q "^$PINNED-"; then
+  stable="$(cd / && rustc +stable --version 2>/dev/null | cut -d' ' -f2 || true)"
+  if [ "$stable" = "$PINNED" ]; then
+    log "linking the stable toolchain ($stable) as $PINNED"
+    rustup toolchain link "$PINNED" "$(cd / && rustc +stable --print sysroot)"
+  else
+    log "installing toolchain $PINNED (stable here is ${stable:-missing})"
+    rustup toolchain install "$PINNED" --profile minimal -c rustfmt -c clippy -t wasm32-unknown-unknown
+  fi
+  installed+=("toolchain $PINNED")
+fi
 
 # --- rustup target and components --------------------------------------------------------
 # (Lists are read into variables first: `rustup … | grep -q` can fail under pipefail when grep
