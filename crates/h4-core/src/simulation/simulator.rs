@@ -330,10 +330,15 @@ impl Simulation {
 
     fn try_step(&mut self) -> Result<(), SimError> {
         let dt = self.config.plant_dt_s;
-        // Sample when the sample instant falls within this step (tolerant to rounding).
-        if self.time_s + 1e-9 * dt >= self.next_sample_s {
+        // Sample at the step start nearest the sample instant. The clock and the sample instants
+        // are both running sums of rounded increments and drift apart by many ulps (by 6e-14 s
+        // after 0.7 s with 62.5 µs steps, by 1e-13 s after 6 s with 0.1 ms steps), so a tolerance
+        // of a tiny fraction of a step let samples fire one step late; half a step cannot be
+        // crossed by rounding, and when the step divides ΔT it picks exactly the sample instants.
+        let tolerance = 0.5 * dt;
+        if self.time_s + tolerance >= self.next_sample_s {
             self.sample_controller()?;
-            while self.next_sample_s <= self.time_s + 1e-9 * dt {
+            while self.next_sample_s <= self.time_s + tolerance {
                 self.next_sample_s += self.config.gains.sample_period_s;
             }
         }
