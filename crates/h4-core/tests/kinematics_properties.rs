@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{random_rates, sample_pose, Rng};
+use common::{random_rates, sample_pose, Rng, SpecGeometry};
 use h4_core::{DVec4, FkSettings, Params, PlatePose, Robot};
 
 const SAMPLES: usize = 500;
@@ -32,6 +32,50 @@ fn fk_of_ik_is_the_identity() {
             );
         }
     }
+}
+
+/// FK's poses close every leg of the geometry the specification defines: |C_i − B_i| = M with
+/// B_i computed from θ and C_i from the pose by h4-model.md's formulas (common::SpecGeometry),
+/// not through the core's own residual (FK stops only once that residual is below 1e-12 m, so
+/// checking it again can never fail). The other kinematics tests compare the core with itself
+/// (FK∘IK, J against FK differences); this one catches FK and IK solving a geometry other than
+/// the spec's, e.g. an attachment offset on the wrong side, a wrong azimuth or arm sign.
+#[test]
+fn fk_poses_close_the_legs_of_the_specified_geometry() {
+    let params = Params::default();
+    let robot = Robot::new(params.clone()).unwrap();
+    let spec = SpecGeometry::new(&params);
+    let mut rng = Rng::new(19);
+    let settings = FkSettings::default();
+    let mut worst: f64 = 0.0;
+    for _ in 0..SAMPLES {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        // Motor angles that did not come from IK: FK has to find the pose itself.
+        let theta = theta + random_rates(&mut rng, 0.03);
+        for found in [
+            robot.forward_kinematics(theta, &pose, &settings).unwrap(),
+            robot.forward_kinematics_cold(theta, &settings).unwrap(),
+        ] {
+            for e in spec.closure_errors(theta, &found) {
+                worst = worst.max(e.abs());
+            }
+            // The points the app draws are the spec's points.
+            let points = robot.points(theta, &found);
+            for i in 0..4 {
+                assert!((points.elbows[i] - spec.elbow(i, theta[i])).length() < 1e-15);
+                assert!((points.attachments[i] - spec.attachment(i, &found)).length() < 1e-15);
+            }
+            for k in 0..2 {
+                assert!((points.joints[k] - spec.joint(k, &found)).length() < 1e-15);
+            }
+        }
+    }
+    // FK stops once its residual is below its tolerance (1e-12 m; 9.7e-13 m seen here); a pose
+    // of a different geometry is off by millimetres.
+    assert!(
+        worst < 2.0 * settings.tolerance_m,
+        "closure error {worst:e} m"
+    );
 }
 
 /// X(θ ± h·θ̇) by forward kinematics, as 4-vectors.

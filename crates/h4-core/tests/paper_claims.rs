@@ -2,7 +2,12 @@
 //! Kv = 11, ΔT = 1 ms, on the high-fidelity plant.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use h4_core::{run_cycle, AdeptCycle, ControllerKind, Metrics, Params, SimConfig};
+mod common;
+
+use common::SpecGeometry;
+use h4_core::{
+    run_cycle, AdeptCycle, ControllerKind, Metrics, Params, PlateTrajectory, SimConfig, Simulation,
+};
 
 fn run(controller: ControllerKind, cycle_time_s: f64, saturation: bool) -> Metrics {
     let config = SimConfig {
@@ -74,5 +79,29 @@ fn a_run_covers_one_cycle_and_keeps_the_closure() {
     let m = run(ControllerKind::Pd, 0.84, false);
     assert!((m.simulated_s - 0.84).abs() < 1e-9, "{}", m.simulated_s);
     assert_eq!(m.steps(), 8400);
-    assert!(m.max_closure_error_m < 1e-11, "{}", m.max_closure_error_m);
+    // Every recorded pose closes the legs at the recorded motor angles, checked by the spec's
+    // geometry (common::SpecGeometry) rather than the core's closure residual, which FK drives
+    // below 1e-12 m by construction. Catches a record pairing θ with a pose it does not close
+    // on: the pose of the step before or a stage's predicted pose (off by ~1e-4 m, the motion
+    // of one step), or a pose of another assembly mode or geometry.
+    let params = Params::default();
+    let spec = SpecGeometry::new(&params);
+    let config = SimConfig {
+        controller: ControllerKind::Pd,
+        saturation: false,
+        ..SimConfig::default()
+    };
+    let trajectory = PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap());
+    let mut sim = Simulation::new(params, config, trajectory).unwrap();
+    let mut worst: f64 = 0.0;
+    let steps = sim
+        .advance(0.84, |r| {
+            for e in spec.closure_errors(r.theta, &r.pose) {
+                worst = worst.max(e.abs());
+            }
+        })
+        .unwrap();
+    assert_eq!(steps, 8400);
+    // FK's tolerance is 1e-12 m (1e-16 m seen); one step of motion is ~1e-4 m.
+    assert!(worst < 2e-12, "closure error {worst:e} m");
 }
