@@ -3,55 +3,157 @@
 
 mod common;
 
-use common::{random_rates, sample_pose, Rng};
+use common::{point_velocities, random_rates, sample_pose, simpson, Rng, SpecGeometry, SpecPoints};
 use h4_core::{
-    DMat4, DVec4, FkSettings, MotionKinematics, Params, Plant, PlantOptions, PlatePose, Robot,
-    SimplifiedModel, WorkingMode,
+    DMat4, DVec3, DVec4, FkSettings, Inertia, MotionKinematics, Params, Plant, PlantOptions,
+    PlatePose, Robot, RodMassModel, SimplifiedModel, WorkingMode,
 };
 
-fn symmetric(m: &DMat4) -> bool {
-    let d = *m - m.transpose();
-    let scale = m.abs().to_cols_array().iter().cloned().fold(0.0, f64::max);
-    d.abs().to_cols_array().iter().all(|v| *v <= 1e-12 * scale)
+/// Velocities of the spec's points for θ̇ = e_j, j = 1..4 (common::point_velocities).
+fn unit_velocities(
+    robot: &Robot,
+    spec: &SpecGeometry,
+    theta: DVec4,
+    pose: &PlatePose,
+) -> [SpecPoints; 4] {
+    std::array::from_fn(|j| {
+        let mut e = DVec4::ZERO;
+        e[j] = 1.0;
+        point_velocities(robot, spec, theta, pose, e)
+    })
 }
 
-fn positive_definite(m: &DMat4) -> bool {
-    // Sylvester's criterion on the leading minors.
-    let a = |r: usize, c: usize| m.col(c)[r];
-    let m1 = a(0, 0);
-    let m2 = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
-    let m3 = glam::DMat3::from_cols_array(&[
-        a(0, 0),
-        a(1, 0),
-        a(2, 0),
-        a(0, 1),
-        a(1, 1),
-        a(2, 1),
-        a(0, 2),
-        a(1, 2),
-        a(2, 2),
-    ])
-    .determinant();
-    m1 > 0.0 && m2 > 0.0 && m3 > 0.0 && m.determinant() > 0.0
+/// ∫ ρ v_a(s)·v_b(s) ds along one rod of length `length`, the velocity linear between its ends
+/// (B at s = 0, C at s = M), by Simpson's rule on 64 intervals.
+fn rod_integral(
+    rho: f64,
+    length: f64,
+    (a_b, a_c): (DVec3, DVec3),
+    (b_b, b_c): (DVec3, DVec3),
+) -> f64 {
+    let at = |(vb, vc): (DVec3, DVec3), s: f64| vb + (vc - vb) * (s / length);
+    rho * simpson(
+        |s| at((a_b, a_c), s).dot(at((b_b, b_c), s)),
+        0.0,
+        length,
+        64,
+    )
 }
 
+/// The kinetic-energy bilinear form T(u, w) = Σ ∫ v_u·v_w dm summed body by body from the
+/// model's description in h4-model.md (Inertial parameters), with the rods either distributed
+/// (pipe integrated along the rod, a ring at each end) or lumped (half of each rod at each end).
+/// `u`, `w` are the point velocities of two motions.
+fn kinetic_form(
+    i: &Inertia,
+    rods: RodMassModel,
+    spec: &SpecGeometry,
+    u: &SpecPoints,
+    w: &SpecPoints,
+) -> f64 {
+    // Central bar with the payload, turning about z through O_t.
+    let mut t =
+        i.plate_mass_kg() * u.centre.dot(w.centre) + i.central_bar_inertia_kgm2 * u.alpha * w.alpha;
+    // Lateral bars translate with D_k.
+    for k in 0..2 {
+        t += i.lateral_bar_mass_kg * u.joints[k].dot(w.joints[k]);
+    }
+    let m = spec.rod_length();
+    for leg in 0..4 {
+        let (ub, uc) = (u.elbows[leg], u.attachments[leg]);
+        let (wb, wc) = (w.elbows[leg], w.attachments[leg]);
+        let ends = ub.dot(wb) + uc.dot(wc);
+        // Two rods per leg; both move as the B–C line of the parallelogram.
+        t += 2.0
+            * match rods {
+                RodMassModel::Distributed => {
+                    rod_integral(i.rod_pipe_mass_kg / m, m, (ub, uc), (wb, wc))
+                        + i.rod_ring_mass_kg * ends
+                }
+                RodMassModel::Lumped => (i.rod_ring_mass_kg + 0.5 * i.rod_pipe_mass_kg) * ends,
+            };
+    }
+    t
+}
+
+/// Motor side: the arm and the rotor turn about the motor axis.
+fn rotor_form(i: &Inertia, u: DVec4, w: DVec4) -> f64 {
+    (i.arm_inertia_kgm2 + i.motor_inertia_kgm2) * u.dot(w)
+}
+
+fn max_abs(m: &DMat4) -> f64 {
+    m.abs().to_cols_array().iter().cloned().fold(0.0, f64::max)
+}
+
+/// Parameters with every mass different, so that a mass used in the wrong place shows.
+fn unusual_masses() -> Params {
+    let mut p = Params::default();
+    let i = &mut p.inertia;
+    i.arm_inertia_kgm2 = 3.1e-3;
+    i.motor_inertia_kgm2 = 1.7e-3;
+    i.rod_pipe_mass_kg = 0.041;
+    i.rod_ring_mass_kg = 0.006;
+    i.central_bar_mass_kg = 0.37;
+    i.central_bar_inertia_kgm2 = 1.3e-3;
+    i.lateral_bar_mass_kg = 0.13;
+    i.payload_kg = 0.22;
+    p
+}
+
+/// The mass matrices of the plant (both rod models) and of the simplified model (eq. 5)
+/// against M_ij = T(e_i, e_j) built body by body from point velocities found by finite
+/// differences of forward kinematics on the spec's geometry, never through the core's J or T_k.
+/// (The old test checked symmetry, which holds by construction.) Catches a wrong rod
+/// coefficient (pipe/3, pipe/6, rings), a lateral bar or rod attached to the wrong joint, a
+/// sign in T_k, a missing rotor, plate or payload term; an asymmetric M fails too, since the
+/// reference is symmetric.
 #[test]
-fn mass_matrices_are_symmetric_positive_definite() {
-    let params = Params::default();
-    let robot = Robot::new(params.clone()).unwrap();
-    let plant = Plant::new(&params, PlantOptions::default());
-    let model = SimplifiedModel::new(&params);
-    let mut rng = Rng::new(3);
-    for _ in 0..500 {
-        let (pose, theta) = sample_pose(&robot, &mut rng);
-        let cfg = robot.configuration(theta, &pose);
-        let motion = MotionKinematics::new(&cfg, random_rates(&mut rng, 5.0)).unwrap();
-        let (m_plant, _) = plant.mass_matrix_and_bias(&motion);
-        let m_model = model.mass_matrix(&motion);
-        for m in [m_plant, m_model] {
-            assert!(symmetric(&m), "not symmetric: {m}");
-            assert!(positive_definite(&m), "not positive definite: {m}");
+fn mass_matrices_match_a_sum_over_the_bodies() {
+    for params in [Params::default(), unusual_masses()] {
+        let robot = Robot::new(params.clone()).unwrap();
+        let spec = SpecGeometry::new(&params);
+        let i = &params.inertia;
+        let distributed = Plant::new(&params, PlantOptions::default());
+        let lumped = Plant::new(&params, PlantOptions::SIMPLIFIED);
+        let model = SimplifiedModel::new(&params);
+        let mut rng = Rng::new(3);
+        let mut worst: f64 = 0.0;
+        for _ in 0..100 {
+            let (pose, theta) = sample_pose(&robot, &mut rng);
+            let cfg = robot.configuration(theta, &pose);
+            let motion = MotionKinematics::new(&cfg, random_rates(&mut rng, 5.0)).unwrap();
+            let v = unit_velocities(&robot, &spec, theta, &pose);
+            let reference = |rods: RodMassModel| {
+                DMat4::from_cols_array_2d(&std::array::from_fn(|c| {
+                    std::array::from_fn(|r| {
+                        let (mut er, mut ec) = (DVec4::ZERO, DVec4::ZERO);
+                        er[r] = 1.0;
+                        ec[c] = 1.0;
+                        rotor_form(i, er, ec) + kinetic_form(i, rods, &spec, &v[r], &v[c])
+                    })
+                }))
+            };
+            let want_distributed = reference(RodMassModel::Distributed);
+            let want_lumped = reference(RodMassModel::Lumped);
+            for (got, want, what) in [
+                (
+                    distributed.mass_matrix_and_bias(&motion).0,
+                    want_distributed,
+                    "plant",
+                ),
+                (
+                    lumped.mass_matrix_and_bias(&motion).0,
+                    want_lumped,
+                    "lumped plant",
+                ),
+                (model.mass_matrix(&motion), want_lumped, "simplified model"),
+            ] {
+                let err = max_abs(&(got - want)) / max_abs(&want);
+                worst = worst.max(err);
+                assert!(err < 1e-9, "{what}: {got} vs {want} (relative {err:e})");
+            }
         }
+        eprintln!("mass matrices: worst relative difference {worst:.1e}");
     }
 }
 

@@ -2,7 +2,7 @@
 //! written out again from the specification.
 #![allow(dead_code)]
 
-use h4_core::{DVec3, DVec4, Params, PlatePose, Robot, WorkingMode};
+use h4_core::{DVec3, DVec4, FkSettings, Params, PlatePose, Robot, WorkingMode};
 
 /// xorshift64*: deterministic, dependency-free sampling for property tests.
 pub struct Rng(u64);
@@ -126,4 +126,93 @@ impl SpecGeometry {
             (self.attachment(i, pose) - self.elbow(i, theta[i])).length() - self.rod
         })
     }
+
+    /// Every point the energies need, at (θ, X).
+    pub fn points(&self, theta: DVec4, pose: &PlatePose) -> SpecPoints {
+        SpecPoints {
+            centre: pose.position,
+            alpha: pose.alpha_rad,
+            joints: std::array::from_fn(|k| self.joint(k, pose)),
+            elbows: std::array::from_fn(|i| self.elbow(i, theta[i])),
+            attachments: std::array::from_fn(|i| self.attachment(i, pose)),
+        }
+    }
+}
+
+/// O_t, α, D_k, B_i and C_i of one configuration, or (from [`point_velocities`]) their rates.
+#[derive(Clone, Copy, Debug)]
+pub struct SpecPoints {
+    pub centre: DVec3,
+    pub alpha: f64,
+    pub joints: [DVec3; 2],
+    pub elbows: [DVec3; 4],
+    pub attachments: [DVec3; 4],
+}
+
+impl SpecPoints {
+    fn combine(parts: &[(f64, &SpecPoints)]) -> SpecPoints {
+        let sum3 =
+            |f: &dyn Fn(&SpecPoints) -> DVec3| parts.iter().map(|(w, p)| *w * f(p)).sum::<DVec3>();
+        SpecPoints {
+            centre: sum3(&|p| p.centre),
+            alpha: parts.iter().map(|(w, p)| w * p.alpha).sum(),
+            joints: std::array::from_fn(|k| sum3(&|p| p.joints[k])),
+            elbows: std::array::from_fn(|i| sum3(&|p| p.elbows[i])),
+            attachments: std::array::from_fn(|i| sum3(&|p| p.attachments[i])),
+        }
+    }
+}
+
+/// Velocities of the spec's points along θ(t) = θ + t·θ̇, the plate following by forward
+/// kinematics: a sixth-order central difference in t over six closed configurations. Uses
+/// neither the core's Jacobian nor its points; only its forward kinematics, whose poses the
+/// closure tests check against [`SpecGeometry`]. Accurate to ~1e-11 relative over the sampled
+/// workspace.
+pub fn point_velocities(
+    robot: &Robot,
+    spec: &SpecGeometry,
+    theta: DVec4,
+    pose: &PlatePose,
+    theta_dot: DVec4,
+) -> SpecPoints {
+    // A step of 1e-4 rad on the fastest motor. Truncation goes as h⁶ (2e-8 relative at 1e-3 rad,
+    // 3e-10 at 5e-4 rad near the workspace edge), rounding as 1e-16/h: 1e-4 rad gives ~1e-11.
+    let h = 1e-4 / theta_dot.abs().max_element().max(1e-12);
+    // FK's default 1e-12 m would leave ~1e-9 m/s of noise in the differences.
+    let settings = FkSettings {
+        tolerance_m: 1e-15,
+        ..FkSettings::default()
+    };
+    let at = |k: f64| {
+        let th = theta + theta_dot * (k * h);
+        let p = robot
+            .forward_kinematics(th, pose, &settings)
+            .expect("FK near a well-conditioned pose");
+        spec.points(th, &p)
+    };
+    let w = 1.0 / (60.0 * h);
+    let samples = [
+        (-3.0, -w),
+        (-2.0, 9.0 * w),
+        (-1.0, -45.0 * w),
+        (1.0, 45.0 * w),
+        (2.0, -9.0 * w),
+        (3.0, w),
+    ]
+    .map(|(k, weight)| (weight, at(k)));
+    let parts: Vec<(f64, &SpecPoints)> = samples.iter().map(|(w, p)| (*w, p)).collect();
+    SpecPoints::combine(&parts)
+}
+
+/// Composite Simpson rule of `f` over [a, b] with `n` (even) intervals.
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    assert!(n >= 2 && n % 2 == 0);
+    let h = (b - a) / n as f64;
+    let inner: f64 = (1..n)
+        .map(|k| {
+            let weight = if k % 2 == 1 { 4.0 } else { 2.0 };
+            weight * f(a + k as f64 * h)
+        })
+        .sum();
+    (f(a) + f(b) + inner) * h / 3.0
 }
