@@ -157,6 +157,84 @@ fn mass_matrices_match_a_sum_over_the_bodies() {
     }
 }
 
+/// The rods' kinetic energy from the plant (`Plant::energy`, with every other body massless)
+/// against ½∫ρ|v(s)|² ds integrated numerically along each rod, v linear in s between the
+/// elbow B and the plate attachment C, plus the rings as point masses at B and C. The end
+/// velocities come two ways: finite differences of forward kinematics on the spec's geometry
+/// (independent of the core's velocity model), and the core's twist (ṗ_C = T_k·Ẋ, ṗ_B =
+/// θ̇·∂B/∂θ), which isolates the rod term from the kinematics. Energy conservation cannot catch
+/// a wrong rod coefficient (the plant's forces derive from the same M); this does, and the
+/// lumped rods, whose energy differs by m/12·|v_B − v_C|² per rod, must fail it by far.
+#[test]
+fn rod_kinetic_energy_matches_integration_along_the_rods() {
+    let params = Params::default();
+    let robot = Robot::new(params.clone()).unwrap();
+    let spec = SpecGeometry::new(&params);
+    let mut rods_only = params.clone();
+    let i = &mut rods_only.inertia;
+    i.arm_inertia_kgm2 = 0.0;
+    i.arm_mass_kg = 0.0;
+    i.motor_inertia_kgm2 = 0.0;
+    i.central_bar_mass_kg = 0.0;
+    i.central_bar_inertia_kgm2 = 0.0;
+    i.lateral_bar_mass_kg = 0.0;
+    let i = &rods_only.inertia;
+    let distributed = Plant::new(&rods_only, PlantOptions::default());
+    let lumped = Plant::new(&rods_only, PlantOptions::SIMPLIFIED);
+    let m = spec.rod_length();
+    let rho = i.rod_pipe_mass_kg / m;
+    // Two rods per leg, each moving as the leg's B–C line (a parallelogram).
+    let integrated = |elbows: [DVec3; 4], attachments: [DVec3; 4]| -> f64 {
+        (0..4)
+            .map(|leg| {
+                let (vb, vc) = (elbows[leg], attachments[leg]);
+                let v = |s: f64| vb + (vc - vb) * (s / m);
+                let pipe = 0.5 * rho * simpson(|s| v(s).length_squared(), 0.0, m, 64);
+                let rings = 0.5 * i.rod_ring_mass_kg * (vb.length_squared() + vc.length_squared());
+                2.0 * (pipe + rings)
+            })
+            .sum()
+    };
+    let mut rng = Rng::new(23);
+    let (mut worst_fd, mut worst_twist, mut smallest_gap) = (0.0_f64, 0.0_f64, f64::INFINITY);
+    for _ in 0..200 {
+        let (pose, theta) = sample_pose(&robot, &mut rng);
+        let theta_dot = random_rates(&mut rng, 5.0);
+        let cfg = robot.configuration(theta, &pose);
+        let motion = MotionKinematics::new(&cfg, theta_dot).unwrap();
+        let plant = distributed.energy(&motion).kinetic_j;
+
+        let v = point_velocities(&robot, &spec, theta, &pose, theta_dot);
+        let by_differences = integrated(v.elbows, v.attachments);
+        let twist = motion.twist;
+        let by_twist = integrated(
+            std::array::from_fn(|leg| theta_dot[leg] * cfg.elbow_tangents[leg]),
+            std::array::from_fn(|leg| {
+                let r = cfg.joint_offsets[cfg.leg_joint[leg]];
+                twist.truncate() + twist.w * DVec3::new(-r.y, r.x, 0.0)
+            }),
+        );
+        let err_fd = (plant - by_differences).abs() / by_differences;
+        let err_twist = (plant - by_twist).abs() / by_twist;
+        assert!(
+            err_fd < 1e-10 && err_twist < 1e-13,
+            "plant rods {plant} J vs integrated {by_differences} J (differences), {by_twist} J (twist)"
+        );
+        worst_fd = worst_fd.max(err_fd);
+        worst_twist = worst_twist.max(err_twist);
+        let gap = (lumped.energy(&motion).kinetic_j - by_differences).abs() / by_differences;
+        smallest_gap = smallest_gap.min(gap);
+    }
+    eprintln!(
+        "rod kinetic energy: relative difference {worst_fd:.1e} (differences), \
+         {worst_twist:.1e} (twist); lumped rods off by at least {smallest_gap:.1e}"
+    );
+    assert!(
+        smallest_gap > 1e3 * worst_fd,
+        "the test cannot tell the rod models apart"
+    );
+}
+
 #[test]
 fn lumped_plant_agrees_with_the_simplified_model() {
     let params = Params::default();
