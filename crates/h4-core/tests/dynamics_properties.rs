@@ -235,6 +235,42 @@ fn rod_kinetic_energy_matches_integration_along_the_rods() {
     );
 }
 
+/// The plant's potential energy against Σ m·g·z over the bodies, heights from the spec's
+/// geometry: plate and payload at O_t, lateral bars at D_k, arms' centres at L/2, each pipe's
+/// centre midway between B and C, rings at B and C. The static-torque test below and the
+/// energy test rely on `Plant::energy`'s potential; this catches a weight put at the wrong
+/// height or left out (e.g. the rods' weight all on the plate, the arm's at the elbow).
+#[test]
+fn potential_energy_matches_the_heights_of_the_bodies() {
+    for params in [Params::default(), unusual_masses()] {
+        let robot = Robot::new(params.clone()).unwrap();
+        let spec = SpecGeometry::new(&params);
+        let plant = Plant::new(&params, PlantOptions::default());
+        let i = &params.inertia;
+        let mut rng = Rng::new(29);
+        for _ in 0..200 {
+            let (pose, theta) = sample_pose(&robot, &mut rng);
+            let cfg = robot.configuration(theta, &pose);
+            let motion = MotionKinematics::new(&cfg, DVec4::ZERO).unwrap();
+            let p = spec.points(theta, &pose);
+            let mut mz = i.plate_mass_kg() * p.centre.z
+                + i.lateral_bar_mass_kg * (p.joints[0].z + p.joints[1].z);
+            for leg in 0..4 {
+                let (zb, zc) = (p.elbows[leg].z, p.attachments[leg].z);
+                mz += i.arm_mass_kg * 0.5 * (spec.motor(leg).z + zb)
+                    + 2.0 * i.rod_pipe_mass_kg * 0.5 * (zb + zc)
+                    + 2.0 * i.rod_ring_mass_kg * (zb + zc);
+            }
+            let want = i.gravity_m_s2 * mz;
+            let got = plant.energy(&motion).potential_j;
+            assert!(
+                (got - want).abs() < 1e-12 * want.abs(),
+                "{got} J vs {want} J"
+            );
+        }
+    }
+}
+
 #[test]
 fn lumped_plant_agrees_with_the_simplified_model() {
     let params = Params::default();
