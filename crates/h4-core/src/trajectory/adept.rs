@@ -1,5 +1,6 @@
 //! The Adept cycle (paper §5.1, h4-model.md): dwell at S, go to E over a rise–traverse–descend
 //! path, dwell at E, come back. Each move is split 0.2 / 0.6 / 0.2 into rest-to-rest segments.
+//! Optionally the plate turns during the traverse ([`AdeptCycle::with_rotation`]).
 
 use glam::{DVec3, DVec4};
 
@@ -15,7 +16,7 @@ const LIFT_FRACTION: f64 = 0.2;
 pub struct AdeptCycle {
     /// Pick pose S (−0.15, 0, −0.52, 0).
     pub start: PlatePose,
-    /// Place pose E (0.15, 0, −0.52, 0).
+    /// Place pose E (0.15, 0, −0.52, 0); α_E is the turn of [`Self::with_rotation`].
     pub end: PlatePose,
     /// Lift height h (0.025 m).
     pub height_m: f64,
@@ -88,12 +89,57 @@ impl AdeptCycle {
                 value: f64::NAN,
             });
         }
+        // α moves monotonically between the two ends, so bounding them bounds the whole path.
+        for (field, alpha) in [
+            ("start.alpha_rad", self.start.alpha_rad),
+            ("end.alpha_rad", self.end.alpha_rad),
+        ] {
+            if alpha.abs() >= Self::ALPHA_LIMIT_RAD {
+                return Err(TrajectoryError::Invalid {
+                    field,
+                    value: alpha,
+                });
+            }
+        }
         self.clone().set_cycle_time(self.cycle_time_s)
     }
 
     /// Duration of one move (S→E or E→S): (Tc − 2·dwell)/2.
     pub fn move_time_s(&self) -> f64 {
         0.5 * (self.cycle_time_s - 2.0 * self.dwell_s)
+    }
+
+    /// Bound on |α| at S and E (exclusive): the plate's parallel singularity, det A = 0, lies
+    /// at α = ±90° (h4-model.md, Velocity model; ±90.5° at the centre), and the plate cannot
+    /// pass it.
+    pub const ALPHA_LIMIT_RAD: f64 = std::f64::consts::FRAC_PI_2;
+
+    /// The paper's cycle ([`Self::new`]) with the plate also turning: α goes from 0 at S to
+    /// `rotation_rad` at E and back to 0 on the return move, as a part is reoriented between
+    /// pick and place (the tool turns by k·α, h4-model.md, Traveling plate and output pose).
+    /// The paper's cycle keeps α = 0 (h4-model.md, The Adept motion); the rotation is an
+    /// extension. It follows the traverse's motion law and timing: the plate turns while it is
+    /// carried across, starting and stopping at rest with the horizontal motion.
+    ///
+    /// `rotation_rad` must be finite and |rotation_rad| < [`Self::ALPHA_LIMIT_RAD`] (90°),
+    /// else [`TrajectoryError::Invalid`] with field `"rotation_rad"`. Near 90° the motor
+    /// torques grow without bound, and the simulator refuses the cycle as out of reach when a
+    /// pose comes too close to the singularity (beyond 88.5° for the default robot).
+    pub fn with_rotation(cycle_time_s: f64, rotation_rad: f64) -> Result<Self, TrajectoryError> {
+        if !rotation_rad.is_finite() || rotation_rad.abs() >= Self::ALPHA_LIMIT_RAD {
+            return Err(TrajectoryError::Invalid {
+                field: "rotation_rad",
+                value: rotation_rad,
+            });
+        }
+        let mut cycle = Self::new(cycle_time_s)?;
+        cycle.end.alpha_rad = cycle.start.alpha_rad + rotation_rad;
+        Ok(cycle)
+    }
+
+    /// Turn of the plate from S to E, α_E − α_S (0 for the paper's cycle).
+    pub fn rotation_rad(&self) -> f64 {
+        self.end.alpha_rad - self.start.alpha_rad
     }
 
     /// X, Ẋ, Ẍ at t ∈ [0, Tc).
@@ -124,7 +170,7 @@ impl AdeptCycle {
         let z = self.height_m * (rise - fall);
         let zv = self.height_m * (rise_v - fall_v);
         let za = self.height_m * (rise_a - fall_a);
-        // Traverse over [0.2 − overlap, 0.8 + overlap].
+        // Traverse (x, y and α) over [0.2 − overlap, 0.8 + overlap].
         let (lo, hi) = (
             LIFT_FRACTION - self.corner_overlap,
             1.0 - LIFT_FRACTION + self.corner_overlap,
@@ -177,8 +223,8 @@ mod tests {
 
     #[test]
     fn velocity_and_acceleration_are_the_derivatives_of_the_path() {
-        for overlap in [0.0, 0.1] {
-            let mut c = AdeptCycle::new(0.49).unwrap();
+        for (overlap, rotation) in [(0.0, 0.0), (0.1, 0.0), (0.0, 1.2), (0.1, -0.7)] {
+            let mut c = AdeptCycle::with_rotation(0.49, rotation).unwrap();
             c.corner_overlap = overlap;
             let h = 1e-6;
             for i in 1..400 {
@@ -196,6 +242,82 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// α follows the traverse: 0 while rising, half the turn mid-traverse, the whole turn at E,
+    /// back to 0 on the return; x, y, z are those of the cycle without rotation.
+    #[test]
+    fn rotation_turns_the_plate_with_the_traverse() {
+        let turn = 0.8;
+        let c = AdeptCycle::with_rotation(0.84, turn).unwrap();
+        let plain = AdeptCycle::new(0.84).unwrap();
+        assert_eq!(plain.rotation_rad(), 0.0);
+        assert_eq!(c.rotation_rad(), turn);
+        let alpha = |t: f64| c.sample(t).pose.alpha_rad;
+        // Dwell at S, top of the rise, mid traverse, dwell at E, mid return, end of the cycle.
+        assert_eq!(alpha(0.01), 0.0);
+        assert_eq!(alpha(0.10), 0.0);
+        assert!((alpha(0.22) - 0.5 * turn).abs() < 1e-12);
+        assert!((c.sample(0.22).velocity.w - 1.875 * turn / 0.24).abs() < 1e-9);
+        assert_eq!(alpha(0.43), turn);
+        assert_eq!(c.sample(0.43).velocity.w, 0.0);
+        assert!((alpha(0.64) - 0.5 * turn).abs() < 1e-12);
+        assert_eq!(alpha(0.835), 0.0);
+        for i in 0..840 {
+            let t = i as f64 * 1e-3;
+            let (a, b) = (c.sample(t), plain.sample(t));
+            assert_eq!(a.pose.position, b.pose.position, "t = {t}");
+            assert_eq!(a.velocity.truncate(), b.velocity.truncate());
+            assert_eq!(a.acceleration.truncate(), b.acceleration.truncate());
+            assert!(a.pose.alpha_rad >= 0.0 && a.pose.alpha_rad <= turn);
+        }
+    }
+
+    #[test]
+    fn a_turn_that_is_not_finite_or_reaches_ninety_degrees_is_rejected() {
+        let limit = AdeptCycle::ALPHA_LIMIT_RAD;
+        for bad in [
+            f64::NAN,
+            f64::INFINITY,
+            -f64::INFINITY,
+            limit,
+            -limit,
+            2.0,
+            -4.0,
+        ] {
+            assert!(
+                matches!(
+                    AdeptCycle::with_rotation(0.84, bad),
+                    Err(TrajectoryError::Invalid {
+                        field: "rotation_rad",
+                        ..
+                    })
+                ),
+                "{bad}"
+            );
+        }
+        for good in [0.0, 1.5, -1.5] {
+            let c = AdeptCycle::with_rotation(0.84, good).unwrap();
+            assert_eq!(c.validate(), Ok(()));
+        }
+        // A bad cycle time is still reported as such.
+        assert!(matches!(
+            AdeptCycle::with_rotation(0.0, 0.5),
+            Err(TrajectoryError::CycleTime { .. })
+        ));
+        // Poses set by hand are held to the same bound by `validate`.
+        let mut c = AdeptCycle::new(0.84).unwrap();
+        c.end.alpha_rad = 1.6;
+        assert!(matches!(
+            c.validate(),
+            Err(TrajectoryError::Invalid {
+                field: "end.alpha_rad",
+                ..
+            })
+        ));
+        c.end.alpha_rad = 1.2;
+        c.start.alpha_rad = -1.2;
+        assert_eq!(c.validate(), Ok(()));
     }
 
     #[test]
