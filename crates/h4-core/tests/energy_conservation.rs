@@ -1,4 +1,9 @@
 //! With zero torque and friction off, the plant conserves energy.
+//!
+//! This checks that the plant's velocity-product and gravity forces are consistent with its own
+//! mass matrix and potential; it cannot tell whether those are right (a wrong rod coefficient
+//! conserves its own wrong energy). `dynamics_properties` checks M, the rods' kinetic energy and
+//! the potential against independent sums over the bodies.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use h4_core::{
