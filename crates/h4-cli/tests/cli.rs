@@ -146,6 +146,8 @@ fn paper_writes_the_figures_and_the_table() {
         let bytes = std::fs::read(dir.join(f)).unwrap();
         assert!(bytes.starts_with(b"\x89PNG"), "{f}");
         assert!(bytes.len() > 20_000, "{f} looks empty");
+        let svg = std::fs::read_to_string(dir.join(f).with_extension("svg")).unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("t [s]"), "{f}");
     }
     let table = std::fs::read_to_string(dir.join("metrics.md")).unwrap();
     assert_eq!(table.lines().count(), 6, "{table}");
