@@ -41,9 +41,11 @@ fn rect_json(r: Rect) -> serde_json::Value {
     serde_json::json!([r.min.x, r.min.y, r.width(), r.height()])
 }
 
+/// `[x, y, z, alpha]`; a coordinate that is not finite is written as `null` (serde_json's way),
+/// which the test rejects, rather than as a plausible-looking 0.
 fn pose_json(p: &PlatePose) -> serde_json::Value {
     let v = [p.position.x, p.position.y, p.position.z, p.alpha_rad];
-    serde_json::json!(v.map(|x| if x.is_finite() { x } else { 0.0 }))
+    serde_json::json!(v)
 }
 
 impl Reporter {
@@ -83,6 +85,7 @@ impl Reporter {
         let json = serde_json::json!({
             "v": 1,
             "frame": self.frames,
+            "ppp": ctx.pixels_per_point(),
             "sim_time_s": state.sim_time_s,
             "playing": state.playing,
             "plot_points": state.plot_points,

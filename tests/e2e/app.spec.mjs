@@ -4,23 +4,36 @@
 //
 // It serves DIST_DIR on 127.0.0.1 (a free port), opens it in Debian's headless Chromium
 // (/usr/bin/chromium, WebGL2 over SwiftShader) driven by npm `playwright-core`, and checks what
-// the page drew. Screenshots go to tests/e2e/screenshots/ (PNGs are gitignored) so a person can
-// look at them. The last line printed is `N passed, N failed, N skipped`; the exit code is
-// non-zero when any step failed.
+// the page drew and what the app says it did. Screenshots go to tests/e2e/screenshots/ (PNGs are
+// gitignored) so a person can look at them. The last line printed is
+// `N passed, N failed, N skipped`; the exit code is non-zero when any step failed.
+//
+// Nothing is skipped: a step that cannot run (no `H4_UI` line, a widget rectangle it needs is
+// missing, an earlier step it depends on failed) FAILS. The "skipped" count is kept in the
+// closing line for its format and is always 0.
+//
+// Steps: the page loads with WebGL2; the first frame is not blank; the app reports its UI
+// (protocol below, every widget the steps use, a non-blank 3D view); Play advances simulated
+// time, fills the plots and moves the plate; Pause stops time; Reset goes back to t = 0 at the
+// cycle's start; dragging the target (Adept cycle → follow-target) brings the plate to the
+// target; in kinematic mode (a second page, `#v=1&mode=kinematic`) the plate sits on the dragged
+// target, and a target dragged out of the workspace is refused (the plate stays behind — the
+// same distance check that passes above fails here, so it can fail); no console error.
 //
 // Environment:
 //   H4_E2E_DIST            directory to serve (same as DIST_DIR)
 //   H4_E2E_CHROMIUM        browser binary (default /usr/bin/chromium)
-//   H4_E2E_TIMEOUT_S       budget for the first frame (default 120 s; SwiftShader is slow)
-//   H4_E2E_REQUIRE_UI=1    fail instead of skip when the app never prints an `H4_UI` line
+//   H4_E2E_TIMEOUT_S       budget for the first frame of each page (default 120 s; SwiftShader
+//                          is slow). Later waits are bounded too (60 s each); the whole run is
+//                          stopped after 10 minutes.
 //
 // ---------------------------------------------------------------------------------------------
-// The app side of the protocol (`H4_UI` lines)
+// The app side of the protocol (`H4_UI` lines, src/e2e.rs)
 // ---------------------------------------------------------------------------------------------
 // egui draws everything into one <canvas>, so the test cannot find a button in the DOM. Instead,
 // when the page URL has the query parameter `e2e=1` (the test opens `/?e2e=1`), the app prints
-// its state on the browser console, one line per frame it paints (or at least every 250 ms while
-// it runs, and always after the first frame):
+// its state on the browser console, at most every 250 ms while it paints (it asks for a repaint
+// every 250 ms, so lines keep coming when idle), and always on the first frame:
 //
 //   console.log("H4_UI " + JSON.stringify(state))     // i.e. log::info!("H4_UI {json}")
 //
@@ -30,6 +43,7 @@
 //   {
 //     "v": 1,                         // protocol version
 //     "frame": 17,                    // frames painted so far (>= 1 on the first line)
+//     "ppp": 1.0,                     // egui pixels_per_point (1 here: device scale factor 1)
 //     "sim_time_s": 0.42,             // simulated time of the running simulation
 //     "playing": true,                // is the simulation running
 //     "plot_points": 420,             // samples currently held by the live plots
@@ -39,17 +53,16 @@
 //       "play":   [x, y, w, h],       //   relative to the canvas's top-left corner
 //       "pause":  [x, y, w, h],       //   (= egui points when pixels_per_point is the
 //       "reset":  [x, y, w, h],       //   device pixel ratio, the eframe default)
-//       "target_handle": [x, y, w, h], // the draggable target in the 3D view
+//       "target_handle": [x, y, w, h], // the draggable target sphere in the 3D view
 //       "view3d": [x, y, w, h]        // the 3D viewport (checked for not being blank)
 //     }
 //   }
 //
-// Unknown keys are ignored, and a missing widget only skips the steps that need it, so the app
-// can add fields over time. A widget that is not visible this frame is left out of "widgets".
-// The test uses: `frame` (first frame), `widgets.play` + `sim_time_s` + `plot_points` (Play
-// advances the simulation and the plots), `widgets.target_handle` + `plate` (dragging the target
-// moves the robot). Any console error, uncaught page error, failed request or a console text
-// containing "panicked" fails the run.
+// A number that is not finite is written as null, and any null or NaN fails the run. Unknown
+// keys are ignored, so the app can add fields. A widget that is not visible this frame is left
+// out of "widgets" (play/pause/reset exist only in the dynamic modes); a step that needs it then
+// fails. Any console error, uncaught page error, failed request or a console text containing
+// "panicked" fails the run.
 // ---------------------------------------------------------------------------------------------
 
 import { createServer } from 'node:http';
@@ -65,7 +78,6 @@ const DIST = resolve(process.argv[2] ?? process.env.H4_E2E_DIST ?? join(REPO, 'd
 const SHOTS = join(HERE, 'screenshots');
 const CHROMIUM = process.env.H4_E2E_CHROMIUM ?? '/usr/bin/chromium';
 const FIRST_FRAME_TIMEOUT_MS = Number(process.env.H4_E2E_TIMEOUT_S ?? 120) * 1000;
-const REQUIRE_UI = process.env.H4_E2E_REQUIRE_UI === '1';
 const VIEWPORT = { width: 1280, height: 800 };
 
 // Flags from shared/design/toolchain.md: the common headless ones (Playwright itself adds
@@ -220,11 +232,31 @@ function colourStats(png) {
   return { width, height, distinct: counts.size, topShare: top / (width * height) };
 }
 
+/** Share of pixels that differ (any channel by more than `tol`) between two same-size PNGs. */
+function changedShare(pngA, pngB, tol = 24) {
+  const a = decodePng(pngA);
+  const b = decodePng(pngB);
+  assert(a.width === b.width && a.height === b.height && a.channels === b.channels,
+    `screenshots differ in size: ${a.width}x${a.height} vs ${b.width}x${b.height}`);
+  const n = a.width * a.height;
+  const ch = Math.min(a.channels, 3);
+  let changed = 0;
+  for (let i = 0; i < n; i++) {
+    const p = i * a.channels;
+    for (let c = 0; c < ch; c++) {
+      if (Math.abs(a.pixels[p + c] - b.pixels[p + c]) > tol) {
+        changed++;
+        break;
+      }
+    }
+  }
+  return changed / n;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Step runner
 // ---------------------------------------------------------------------------------------------
-const results = { passed: 0, failed: 0, skipped: 0 };
-class Skip extends Error {}
+const results = { passed: 0, failed: 0, skipped: 0 }; // `skipped` stays 0: nothing is skipped
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 async function step(name, fn) {
@@ -235,11 +267,6 @@ async function step(name, fn) {
     console.log(`ok    ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s)${note ? ` — ${note}` : ''}`);
     return true;
   } catch (e) {
-    if (e instanceof Skip) {
-      results.skipped++;
-      console.log(`skip  ${name}: ${e.message}`);
-      return false;
-    }
     results.failed++;
     console.log(`FAIL  ${name} (${((Date.now() - t0) / 1000).toFixed(1)} s): ${e?.stack ?? e}`);
     return false;
@@ -250,12 +277,40 @@ function assert(cond, msg) {
   if (!cond) throw new Error(msg);
 }
 
+/** Fails (never skips) a step whose prerequisite steps did not pass. */
+function requires(deps) {
+  const failed = Object.entries(deps).filter(([, ok]) => !ok).map(([name]) => name);
+  assert(!failed.length, `not run: it needs the step(s) ${failed.map((n) => `"${n}"`).join(', ')}, which failed`);
+}
+
+// Poses in H4_UI are [x_m, y_m, z_m, alpha_rad].
+const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+const mm = (m) => `${(m * 1000).toFixed(1)} mm`;
+const pose = (p) => `(${p.slice(0, 3).map((c) => (c * 1000).toFixed(1)).join(', ')}) mm, α ${((p[3] * 180) / Math.PI).toFixed(1)}°`;
+const isPose = (p) => Array.isArray(p) && p.length === 4 && p.every(Number.isFinite);
+
+/** Frame rate and simulated seconds per wall second over the H4_UI lines from index `from` on. */
+function pace(s, from) {
+  const a = s.uiStates[from];
+  const b = s.latestUi();
+  const wall = (b.rx_ms - a.rx_ms) / 1000;
+  if (!(wall > 0)) return 'pace unknown';
+  return `${((b.frame - a.frame) / wall).toFixed(1)} frames/s, ` +
+    `${((b.sim_time_s - a.sim_time_s) / wall).toFixed(3)} simulated s per wall s`;
+}
+
+// Timeouts of the waits after the first frame: generous for SwiftShader on 2 slow, loaded cores
+// (2–4 frames/s; a drag takes 12–30 s of mouse events, the plate then arrives within ~3 s; no
+// wait took 30 s), bounded so a broken app fails in minutes.
+const WAIT_MS = 60_000;
+
 // ---------------------------------------------------------------------------------------------
 // Page session: console capture and the H4_UI protocol
 // ---------------------------------------------------------------------------------------------
 class Session {
-  constructor(page) {
+  constructor(page, label) {
     this.page = page;
+    this.label = label;
     this.errors = []; // every console error / page error / failed request
     this.uiStates = []; // parsed H4_UI states, in order
     this.waiters = new Set();
@@ -277,6 +332,7 @@ class Session {
     if (at >= 0) {
       try {
         const state = JSON.parse(text.slice(at + 6));
+        state.rx_ms = Date.now(); // when the test received it
         this.uiStates.push(state);
         for (const w of this.waiters) w();
       } catch (e) {
@@ -284,7 +340,7 @@ class Session {
       }
       return;
     }
-    if (this.logLines++ < 200) console.log(`      [console.${msg.type()}] ${text.slice(0, 500)}`);
+    if (this.logLines++ < 200) console.log(`      [${this.label} console.${msg.type()}] ${text.slice(0, 500)}`);
     if (msg.type() === 'error' || /panicked/.test(text)) {
       if (!IGNORED_CONSOLE.some((re) => re.test(text))) this.#error(`console.${msg.type()}: ${text}`);
     }
@@ -305,16 +361,24 @@ class Session {
   }
 
   /**
-   * Wait for an H4_UI state (received at index >= `from`) that satisfies `pred`; returns it.
-   * Fails early when the page reports an error.
+   * Wait for an H4_UI state (received at index >= `from`) that satisfies `pred(state, index)`;
+   * returns it. Fails early when the page reports an error.
    */
-  waitForUi(pred, { timeoutMs = 30_000, from = 0, what = 'H4_UI state' } = {}) {
+  waitForUi(pred, { timeoutMs = WAIT_MS, from = 0, what = 'H4_UI state' } = {}) {
     return new Promise((ok, fail) => {
       let timer;
+      let next = from; // each state is given to `pred` once, in order (preds may keep counts)
       const check = () => {
         if (this.errors.length) return done(null, new Error(`while waiting for ${what}: ${this.errors[0]}`));
-        for (let i = from; i < this.uiStates.length; i++) {
-          if (pred(this.uiStates[i])) return done(this.uiStates[i]);
+        while (next < this.uiStates.length) {
+          const i = next++;
+          let hit;
+          try {
+            hit = pred(this.uiStates[i], i);
+          } catch (e) {
+            return done(null, e);
+          }
+          if (hit) return done(this.uiStates[i]);
         }
       };
       const done = (v, err) => {
@@ -323,39 +387,66 @@ class Session {
         if (err) fail(err);
         else ok(v);
       };
-      timer = setTimeout(
-        () => done(null, new Error(`timed out after ${timeoutMs / 1000} s waiting for ${what}`)),
-        timeoutMs,
-      );
+      timer = setTimeout(() => {
+        const last = this.latestUi();
+        const tail = last ? `; last state: ${JSON.stringify(last).slice(0, 400)}` : '; no H4_UI line at all';
+        done(null, new Error(`timed out after ${timeoutMs / 1000} s waiting for ${what}${tail}`));
+      }, timeoutMs);
       this.waiters.add(check);
       check();
     });
   }
 
-  /** Page coordinates of the centre of widget `name` in the latest state; Skip when absent. */
-  async widgetCentre(name) {
-    const rect = this.latestUi()?.widgets?.[name];
-    if (!Array.isArray(rect) || rect.length !== 4) throw new Skip(`the app reports no widget "${name}"`);
+  /** A state received after this call (so it reflects what happened before it). */
+  nextUi(what = 'a fresh H4_UI line') {
+    return this.waitForUi(() => true, { from: this.uiStates.length, what });
+  }
+
+  /** Widget rectangle [x, y, w, h] (canvas-relative CSS px) in `state`; fails when absent. */
+  widgetRect(name, state = this.latestUi()) {
+    assert(state, 'the app printed no H4_UI line');
+    const rect = state.widgets?.[name];
+    assert(
+      Array.isArray(rect) && rect.length === 4 && rect.every(Number.isFinite) && rect[2] > 0 && rect[3] > 0,
+      `the app reports no usable widget "${name}" (widgets: ${JSON.stringify(state.widgets ?? {})})`,
+    );
+    return rect;
+  }
+
+  async canvasBox() {
     const box = await this.page.locator('canvas').first().boundingBox();
-    assert(box, 'no canvas on the page');
+    assert(box && box.width > 0 && box.height > 0, 'no sized canvas on the page');
+    return box;
+  }
+
+  /** Page coordinates of the centre of widget `name` in `state`. */
+  async widgetCentre(name, state) {
+    const rect = this.widgetRect(name, state);
+    const box = await this.canvasBox();
     return { x: box.x + rect[0] + rect[2] / 2, y: box.y + rect[1] + rect[3] / 2 };
   }
 
-  async click(name) {
-    const { x, y } = await this.widgetCentre(name);
+  async click(name, state) {
+    const { x, y } = await this.widgetCentre(name, state);
     await this.page.mouse.click(x, y);
   }
 
-  async drag(name, dx, dy, steps = 20) {
-    const { x, y } = await this.widgetCentre(name);
+  /** Drags widget `name` by (dx, dy) CSS px; returns the page coordinates of start and end. */
+  async drag(name, dx, dy, { state, steps = 8 } = {}) {
+    const { x, y } = await this.widgetCentre(name, state);
     const m = this.page.mouse;
     await m.move(x, y);
+    await sleep(300); // a frame or two hovering, as a person would
     await m.down();
     for (let i = 1; i <= steps; i++) {
       await m.move(x + (dx * i) / steps, y + (dy * i) / steps);
-      await sleep(30); // let egui see intermediate positions across frames
+      // Let egui see intermediate positions across frames. Each move waits for the page to take
+      // the event, ~1 s when SwiftShader paints at 2-3 frames/s: hence few steps.
+      await sleep(40);
     }
+    await sleep(300); // hold still at the end before letting go
     await m.up();
+    return { from: { x, y }, to: { x: x + dx, y: y + dy } };
   }
 
   async screenshot(name) {
@@ -370,14 +461,136 @@ class Session {
     if (name) writeFileSync(join(SHOTS, name), png);
     return png;
   }
+
+  /** Screenshot of a canvas-relative rectangle [x, y, w, h]. */
+  async rectShot(rect, name) {
+    const box = await this.canvasBox();
+    const png = await this.page.screenshot({
+      clip: { x: box.x + rect[0], y: box.y + rect[1], width: rect[2], height: rect[3] },
+    });
+    if (name) writeFileSync(join(SHOTS, name), png);
+    return png;
+  }
+
+  /** Fails when a state has a null / NaN anywhere or poses that are not 4 finite numbers. */
+  checkState(st) {
+    const json = JSON.stringify(st);
+    assert(!/null|NaN/.test(json), `an H4_UI state has null/NaN values: ${json.slice(0, 400)}`);
+    assert(isPose(st.plate), `H4_UI "plate" is not [x, y, z, alpha]: ${JSON.stringify(st.plate)}`);
+    assert(isPose(st.target), `H4_UI "target" is not [x, y, z, alpha]: ${JSON.stringify(st.target)}`);
+    assert(Number.isFinite(st.sim_time_s), `H4_UI "sim_time_s" is not a number: ${st.sim_time_s}`);
+    assert(Number.isInteger(st.plot_points), `H4_UI "plot_points" is not an integer: ${st.plot_points}`);
+    assert(typeof st.playing === 'boolean', `H4_UI "playing" is not a boolean: ${st.playing}`);
+  }
+
+  /** Opens the app at `hash` and waits for its first H4_UI line and a non-blank canvas. */
+  async open(base, hash, shot) {
+    const t0 = Date.now();
+    await this.page.goto(`${base}/?e2e=1${hash}`, { waitUntil: 'load', timeout: 60_000 });
+    await this.page.locator('canvas').first().waitFor({ state: 'attached', timeout: 60_000 });
+    const first = await this.waitForUi((u) => u.frame >= 1, {
+      timeoutMs: FIRST_FRAME_TIMEOUT_MS,
+      what: 'the first H4_UI line (the app prints none, or not with ?e2e=1; see the protocol at the top of app.spec.mjs)',
+    });
+    const stats = await this.nonBlankCanvas(t0 + FIRST_FRAME_TIMEOUT_MS);
+    if (shot) await this.screenshot(shot);
+    return { first, stats, ms: Date.now() - t0 };
+  }
+
+  /** Polls canvas screenshots until one is not blank (by `deadline`); returns its colour stats. */
+  async nonBlankCanvas(deadline) {
+    let stats = null;
+    do {
+      this.assertNoErrors();
+      const box = await this.page.locator('canvas').first().boundingBox();
+      if (box && box.width > 0 && box.height > 0) {
+        stats = colourStats(await this.canvasShot());
+        if (stats.distinct >= 16 && stats.topShare < 0.98) return stats;
+      }
+      await sleep(500);
+    } while (Date.now() < deadline);
+    assert(stats, 'the canvas never got a size');
+    throw new Error(
+      `canvas looks blank: ${stats.distinct} distinct colours, top colour covers ` +
+        `${(stats.topShare * 100).toFixed(1)}% of ${stats.width}x${stats.height} px`,
+    );
+  }
 }
 
-function needUi(s) {
-  if (s.uiStates.length) return;
-  const why = 'the app printed no H4_UI line (see the protocol at the top of app.spec.mjs)';
-  if (REQUIRE_UI) throw new Error(why);
-  throw new Skip(why);
+/**
+ * The plate must end near the target: within `tol` (m) of it for `settle` consecutive H4_UI
+ * lines (≥ 0.75 s: it got there and stays, not just passes through), with the target unchanged
+ * meanwhile. Returns the first of those lines and the worst distance over them.
+ */
+async function waitPlateAtTarget(s, target, { from, tol, settle = 4, what }) {
+  let run = 0;
+  let worst = 0;
+  let closest = Infinity;
+  let firstOk = null;
+  await s.waitForUi(
+    (u) => {
+      s.checkState(u);
+      assert(dist(u.target, target) < 1e-9, `the target changed after the drag: ${pose(u.target)}`);
+      const d = dist(u.plate, target);
+      closest = Math.min(closest, d);
+      if (d <= tol) {
+        if (run++ === 0) {
+          firstOk = u;
+          worst = 0;
+        }
+        worst = Math.max(worst, d);
+      } else run = 0;
+      return run >= settle;
+    },
+    { from, what },
+  ).catch((e) => {
+    const last = s.latestUi();
+    const d = last && isPose(last.plate) ? `; the plate is at ${pose(last.plate)}, ${mm(dist(last.plate, target))} ` +
+      `from the target ${pose(target)}, and came no closer than ${mm(closest)}` : '';
+    throw new Error(`${e.message.split('; last state')[0]}${d} (tolerance ${mm(tol)})`);
+  });
+  return { firstOk, worst };
 }
+
+/** After a drag: waits for the target to stop changing (2 equal lines after the release). */
+async function settledTarget(s) {
+  const from = s.uiStates.length;
+  let prev = null;
+  const st = await s.waitForUi(
+    (u, i) => {
+      const same = i > from && prev && dist(u.target, prev.target) < 1e-12 && u.target[3] === prev.target[3];
+      prev = u;
+      return same;
+    },
+    { from, what: 'the target to settle after the drag' },
+  );
+  return st;
+}
+
+/** How far the dragged handle's centre ended from where the pointer let go (CSS px). */
+function handleMiss(s, state, box, to) {
+  const r = s.widgetRect('target_handle', state);
+  return Math.hypot(box.x + r[0] + r[2] / 2 - to.x, box.y + r[1] + r[3] / 2 - to.y);
+}
+
+// Screen drags (CSS px). With the default camera, +x on screen is about +x (and a little +y) in
+// the base frame, ~2.4 mm per px at the target: DRAG moves the target ~95 mm to a reachable pose
+// far from the Adept cycle's start (−150, 0, −520) mm; FAR_DRAG then goes back past the robot
+// and well out of the workspace on the other side (the pointer stays inside the 3D view).
+const DRAG = { dx: 40, dy: 0 };
+const FAR_DRAG = { dx: -300, dy: 0 };
+// Thresholds: the target must move by more than MIN_TARGET_MOVE_M; a dynamic plate must end
+// within FOLLOW_FRAC of the target's displacement (and of its own way to go) from the target; a
+// kinematic plate within KINEMATIC_TOL_M. Measured (SwiftShader, 2 loaded cores, 2026-12): the
+// drag moves the target 94.7 mm (kinematic page, wider view: 63.0 mm); the follow-target plate had
+// 236 mm to go and settles 0.1 mm from the target (1.8 mm on the first line inside the 9.5 mm
+// tolerance); the kinematic plate is 0.0 mm from it. A plate that stayed put would be 236 mm off,
+// one that stayed at the old target 94.7 mm; the out-of-workspace step sees 118 mm against 47 mm.
+const MIN_TARGET_MOVE_M = 0.02;
+const FOLLOW_FRAC = 0.1;
+const KINEMATIC_TOL_M = 0.5e-3;
+// Adept cycle start S (h4-core AdeptCycle::new): where Reset puts the plate.
+const ADEPT_START = [-0.15, 0, -0.52, 0];
 
 // ---------------------------------------------------------------------------------------------
 // The test
@@ -396,13 +609,20 @@ async function main() {
     args: CHROMIUM_ARGS,
     timeout: 60_000,
   });
-  const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
-  const page = await context.newPage();
-  const s = new Session(page);
+  const sessions = [];
+  const newSession = async (label) => {
+    const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
+    const s = new Session(await context.newPage(), label);
+    sessions.push(s);
+    return s;
+  };
+  const s = await newSession('adept');
+  const page = s.page;
   const tStart = Date.now();
+  const ok = {};
 
   try {
-    await step('page loads', async () => {
+    ok.load = await step('page loads', async () => {
       await page.goto(`${base}/?e2e=1`, { waitUntil: 'load', timeout: 60_000 });
       await page.locator('canvas').first().waitFor({ state: 'attached', timeout: 60_000 });
       const gl = await page.evaluate(() => !!document.createElement('canvas').getContext('webgl2'));
@@ -411,102 +631,215 @@ async function main() {
       return `WebGL2 available`;
     });
 
-    let firstFrameMs = null;
-    const okFrame = await step('first frame shows something (not blank, not one colour)', async () => {
-      // With the protocol: wait for the first H4_UI line, then for a non-blank canvas.
-      // Without it: poll screenshots of the canvas until it is not blank.
-      const deadline = tStart + FIRST_FRAME_TIMEOUT_MS;
-      let stats = null;
-      while (Date.now() < deadline) {
-        s.assertNoErrors();
-        const box = await page.locator('canvas').first().boundingBox();
-        if (box && box.width > 0 && box.height > 0) {
-          stats = colourStats(await s.canvasShot());
-          if (stats.distinct >= 16 && stats.topShare < 0.98) break;
-        }
-        await sleep(500);
-      }
-      firstFrameMs = Date.now() - tStart;
-      await s.screenshot('01-first-frame.png');
-      assert(stats, 'the canvas never got a size');
-      assert(
-        stats.distinct >= 16 && stats.topShare < 0.98,
-        `canvas looks blank: ${stats.distinct} distinct colours, top colour covers ` +
-          `${(stats.topShare * 100).toFixed(1)}% of ${stats.width}x${stats.height} px`,
+    ok.frame = await step('first frame shows something (not blank, not one colour)', async () => {
+      requires({ 'page loads': ok.load });
+      const stats = await s.nonBlankCanvas(tStart + FIRST_FRAME_TIMEOUT_MS).finally(() =>
+        s.screenshot('01-first-frame.png'),
       );
       s.assertNoErrors();
       return `${stats.distinct} colours, top ${(stats.topShare * 100).toFixed(1)}%, ` +
-        `${stats.width}x${stats.height} px, after ${(firstFrameMs / 1000).toFixed(1)} s`;
+        `${stats.width}x${stats.height} px, after ${((Date.now() - tStart) / 1000).toFixed(1)} s`;
     });
 
-    await step('app reports its UI (H4_UI protocol)', async () => {
-      if (!s.uiStates.length) {
-        // Give a slow first frame a moment to log.
-        await s.waitForUi(() => true, { timeoutMs: 5_000, what: 'a first H4_UI line' }).catch(() => {});
+    ok.ui = await step('app reports its UI (H4_UI protocol, widgets, 3D view not blank)', async () => {
+      requires({ 'page loads': ok.load });
+      await s.waitForUi((u) => u.frame >= 1, {
+        timeoutMs: Math.max(5_000, tStart + FIRST_FRAME_TIMEOUT_MS - Date.now()),
+        what: 'the first H4_UI line (the app prints none; see the protocol at the top of app.spec.mjs)',
+      });
+      const st = await s.nextUi();
+      s.checkState(st);
+      assert(st.v === 1, `protocol version ${st.v}, this test reads 1`);
+      assert(st.ppp === 1, `pixels_per_point is ${st.ppp}, expected 1 (rectangles are in points)`);
+      const box = await s.canvasBox();
+      for (const name of ['play', 'pause', 'reset', 'target_handle', 'view3d']) {
+        const [x, y, w, h] = s.widgetRect(name, st);
+        assert(x >= 0 && y >= 0 && x + w <= box.width + 1 && y + h <= box.height + 1,
+          `widget "${name}" [${x}, ${y}, ${w}, ${h}] is not inside the ${box.width}x${box.height} canvas`);
       }
-      needUi(s);
-      const st = await s.waitForUi((u) => u.frame >= 1, { what: 'frame >= 1' });
-      let note = '';
-      const r = s.latestUi()?.widgets?.view3d;
-      if (Array.isArray(r) && r.length === 4) {
-        const box = await page.locator('canvas').first().boundingBox();
-        const png = await page.screenshot({ clip: { x: box.x + r[0], y: box.y + r[1], width: r[2], height: r[3] } });
-        writeFileSync(join(SHOTS, '01-view3d.png'), png);
-        const v = colourStats(png);
-        assert(
-          v.distinct >= 16 && v.topShare < 0.95,
-          `the 3D view looks blank: ${v.distinct} colours, top ${(v.topShare * 100).toFixed(1)}%`,
-        );
-        note = `; 3D view ${v.distinct} colours, top ${(v.topShare * 100).toFixed(1)}%`;
-      }
-      return `v${st.v}, frame ${st.frame}, widgets: ${Object.keys(st.widgets ?? {}).join(', ') || 'none'}${note}`;
-    });
-
-    await step('Play advances the simulation and the plots', async () => {
-      if (!okFrame) throw new Skip('no first frame');
-      needUi(s);
-      const before = s.latestUi();
-      const from = s.uiStates.length;
-      await s.click('play');
-      const after = await s.waitForUi(
-        (u) =>
-          u.sim_time_s >= (before.sim_time_s ?? 0) + 0.2 &&
-          (u.plot_points ?? 0) > (before.plot_points ?? 0),
-        { from, timeoutMs: 30_000, what: 'sim_time_s and plot_points to grow after Play' },
+      // The default scenario: the Adept cycle, paused at its start, target at home.
+      assert(!st.playing && st.sim_time_s === 0 && st.plot_points === 0,
+        `expected a paused run at t = 0 with empty plots, got playing ${st.playing}, t = ${st.sim_time_s} s, ` +
+          `${st.plot_points} plot points`);
+      assert(dist(st.plate, ADEPT_START) < 1e-3, `the plate is not at the Adept start: ${pose(st.plate)}`);
+      const v = colourStats(await s.rectShot(s.widgetRect('view3d', st), '01-view3d.png'));
+      assert(
+        v.distinct >= 16 && v.topShare < 0.95,
+        `the 3D view looks blank: ${v.distinct} colours, top ${(v.topShare * 100).toFixed(1)}%`,
       );
-      await s.screenshot('02-playing.png');
       s.assertNoErrors();
-      const f = (t) => Number(t ?? 0).toFixed(3);
-      return `sim time ${f(before.sim_time_s)} → ${f(after.sim_time_s)} s, plot points ` +
-        `${before.plot_points} → ${after.plot_points}`;
+      return `v${st.v}, frame ${st.frame}, widgets: ${Object.keys(st.widgets).join(', ')}; ` +
+        `3D view ${v.distinct} colours, top ${(v.topShare * 100).toFixed(1)}%; plate ${pose(st.plate)}`;
     });
 
-    await step('dragging the target moves the robot', async () => {
-      if (!okFrame) throw new Skip('no first frame');
-      needUi(s);
-      if (s.latestUi()?.playing && s.latestUi()?.widgets?.pause) await s.click('pause');
-      const before = s.latestUi();
-      assert(Array.isArray(before.plate), 'H4_UI has no "plate"');
+    // The plots panel: under the 3D view, as wide as it (egui bottom panel, ≥ 170 px high).
+    const plotsRect = (st) => {
+      const [x, y, w, h] = s.widgetRect('view3d', st);
+      return [x, y + h + 4, w, 160];
+    };
+
+    ok.play = await step('Play advances simulated time, fills the plots and moves the plate', async () => {
+      requires({ 'app reports its UI': ok.ui });
+      const before = await s.nextUi();
+      s.checkState(before);
+      const plotsBefore = await s.rectShot(plotsRect(before), '02-plots-before.png');
       const from = s.uiStates.length;
-      await s.drag('target_handle', 60, 0);
-      const moved = (u) =>
-        Array.isArray(u.plate) &&
-        Math.hypot(u.plate[0] - before.plate[0], u.plate[1] - before.plate[1], u.plate[2] - before.plate[2]) > 1e-3;
-      const after = await s.waitForUi(moved, { from, timeoutMs: 30_000, what: 'the plate to move by > 1 mm' });
+      await s.click('play', before);
+      const t0 = Date.now();
+      // 0.5 s of simulated time (≥ 2 s of wall time at the default speed ×0.25): the plate is
+      // then in the traverse, well away from the start.
+      const after = await s.waitForUi(
+        (u) => u.playing && u.sim_time_s >= before.sim_time_s + 0.5,
+        { from, what: 'sim_time_s to grow by 0.5 s after Play' },
+      );
+      const wallS = (Date.now() - t0) / 1000;
+      const during = s.uiStates.slice(from, s.uiStates.indexOf(after) + 1);
+      let maxMove = 0;
+      for (let i = 0; i < during.length; i++) {
+        s.checkState(during[i]);
+        maxMove = Math.max(maxMove, dist(during[i].plate, before.plate));
+        if (i > 0) {
+          assert(during[i].sim_time_s >= during[i - 1].sim_time_s, 'simulated time went backwards');
+          assert(during[i].plot_points >= during[i - 1].plot_points, 'the plots lost points while playing');
+        }
+      }
+      const dt = after.sim_time_s - before.sim_time_s;
+      const newPoints = after.plot_points - before.plot_points;
+      // The plots keep a sample every 2 ms of simulated time: 0.5 s → ~250 points.
+      assert(newPoints >= 100, `the plots got only ${newPoints} points for ${dt.toFixed(3)} s of simulation`);
+      assert(maxMove > 0.02, `the plate moved only ${mm(maxMove)} in ${dt.toFixed(3)} s of the Adept cycle`);
+      await s.screenshot('02-playing.png');
+      const changed = changedShare(plotsBefore, await s.rectShot(plotsRect(after), '02-plots-playing.png'));
+      assert(changed > 0.005, `the plots look the same as before Play (${(changed * 100).toFixed(2)}% of pixels changed)`);
+      s.assertNoErrors();
+      return `sim time ${before.sim_time_s.toFixed(3)} → ${after.sim_time_s.toFixed(3)} s in ${wallS.toFixed(1)} s ` +
+        `wall (${pace(s, from)}); plot points ${before.plot_points} → ${after.plot_points}; plate moved up to ` +
+        `${mm(maxMove)}; ` +
+        `${(changed * 100).toFixed(1)}% of the plot area's pixels changed`;
+    });
+
+    ok.pause = await step('Pause stops simulated time', async () => {
+      requires({ Play: ok.play });
+      await s.click('pause', await s.nextUi());
+      const paused = await s.waitForUi((u) => !u.playing, { from: s.uiStates.length, what: 'playing = false after Pause' });
+      await sleep(1500);
+      const later = await s.nextUi();
+      s.checkState(later);
+      assert(!later.playing, 'playing again after Pause');
+      assert(later.sim_time_s === paused.sim_time_s && later.plot_points === paused.plot_points,
+        `time or plots moved while paused: t ${paused.sim_time_s} → ${later.sim_time_s} s, ` +
+          `points ${paused.plot_points} → ${later.plot_points}`);
+      s.assertNoErrors();
+      return `paused at t = ${paused.sim_time_s.toFixed(3)} s, still ${later.sim_time_s.toFixed(3)} s 1.5 s later`;
+    });
+
+    ok.reset = await step('Reset goes back to t = 0 at the cycle start', async () => {
+      requires({ 'app reports its UI': ok.ui });
+      await s.click('reset', await s.nextUi());
+      const st = await s.waitForUi((u) => u.sim_time_s === 0 && u.plot_points === 0 && !u.playing,
+        { from: s.uiStates.length, what: 't = 0, no plot points, paused after Reset' });
+      s.checkState(st);
+      assert(dist(st.plate, ADEPT_START) < 1e-3, `after Reset the plate is at ${pose(st.plate)}, not the Adept start`);
+      s.assertNoErrors();
+      return `plate ${pose(st.plate)}`;
+    });
+
+    await step('dragging the target (Adept → follow-target) brings the plate to it', async () => {
+      requires({ 'app reports its UI': ok.ui });
+      const before = await s.nextUi();
+      s.checkState(before);
+      const box = await s.canvasBox();
+      const t0 = Date.now();
+      const from = s.uiStates.length;
+      const { to } = await s.drag('target_handle', DRAG.dx, DRAG.dy, { state: before });
+      const dragS = (Date.now() - t0) / 1000;
+      const settled = await settledTarget(s);
+      const target = settled.target;
+      const moved = dist(target, before.target);
+      const toGo = dist(target, before.plate);
+      const miss = handleMiss(s, settled, box, to);
+      assert(moved > MIN_TARGET_MOVE_M,
+        `the target moved only ${mm(moved)} for a ${DRAG.dx} px drag (${pose(before.target)} → ${pose(target)})`);
+      assert(miss < 4, `the target sphere is drawn ${miss.toFixed(1)} px from where the drag let go`);
+      // Within FOLLOW_FRAC of how far the target moved, and of how far the plate had to go.
+      const tol = FOLLOW_FRAC * Math.min(moved, toGo);
+      const { firstOk, worst } = await waitPlateAtTarget(s, target, {
+        from: s.uiStates.indexOf(settled), tol,
+        what: `the plate to come within ${mm(tol)} of the dragged target and stay there`,
+      });
+      const arriveS = (firstOk.rx_ms - t0) / 1000;
+      assert(firstOk.playing, 'the follow-target run is not playing');
       await s.screenshot('03-target-dragged.png');
       s.assertNoErrors();
-      const mm = (v) => v.slice(0, 3).map((c) => (c * 1000).toFixed(1)).join(', ');
-      return `plate (${mm(before.plate)}) → (${mm(after.plate)}) mm`;
+      return `target ${pose(before.target)} → ${pose(target)} (moved ${mm(moved)}, handle ${miss.toFixed(1)} px ` +
+        `from the pointer); plate ${pose(before.plate)} → ${pose(firstOk.plate)} (had ${mm(toGo)} to go), ` +
+        `${mm(worst)} from the target over 4 lines (tolerance ${mm(tol)}); drag ${dragS.toFixed(1)} s, arrived ` +
+        `${arriveS.toFixed(1)} s after it began, at sim t = ${firstOk.sim_time_s.toFixed(3)} s (${pace(s, from)})`;
     });
 
-    await step('no console error, page error or panic during the run', async () => {
+    // A second page in kinematic mode (own context: no stored settings from the first).
+    const k = await newSession('kinematic');
+    let kOpen = null;
+    ok.kinematic = await step('kinematic mode: the plate sits on the dragged target', async () => {
+      requires({ 'page loads': ok.load });
+      kOpen = await k.open(base, '#v=1&mode=kinematic', '04-kinematic-first-frame.png');
+      const before = await k.nextUi();
+      k.checkState(before);
+      assert(!before.widgets?.play, 'kinematic mode shows a Play button');
+      assert(dist(before.plate, before.target) < KINEMATIC_TOL_M,
+        `kinematic plate ${pose(before.plate)} is not on the target ${pose(before.target)}`);
+      const box = await k.canvasBox();
+      const t0 = Date.now();
+      const from = k.uiStates.length;
+      const { to } = await k.drag('target_handle', DRAG.dx, DRAG.dy, { state: before });
+      const dragS = (Date.now() - t0) / 1000;
+      const settled = await settledTarget(k);
+      const target = settled.target;
+      const moved = dist(target, before.target);
+      const miss = handleMiss(k, settled, box, to);
+      assert(moved > MIN_TARGET_MOVE_M, `the target moved only ${mm(moved)} for a ${DRAG.dx} px drag`);
+      assert(miss < 4, `the target sphere is drawn ${miss.toFixed(1)} px from where the drag let go`);
+      const { worst } = await waitPlateAtTarget(k, target, {
+        from: k.uiStates.indexOf(settled), tol: KINEMATIC_TOL_M, settle: 2,
+        what: `the kinematic plate to be within ${mm(KINEMATIC_TOL_M)} of the target`,
+      });
+      await k.screenshot('05-kinematic-dragged.png');
+      k.assertNoErrors();
+      return `first frame after ${(kOpen.ms / 1000).toFixed(1)} s; target ${pose(before.target)} → ${pose(target)} ` +
+        `(moved ${mm(moved)}, handle ${miss.toFixed(1)} px from the pointer); plate ${mm(worst)} from it; ` +
+        `drag ${dragS.toFixed(1)} s (${pace(k, from)})`;
+    });
+
+    await step('kinematic mode: a target dragged out of the workspace is refused (plate stays behind)', async () => {
+      requires({ 'kinematic mode': ok.kinematic });
+      const before = await k.nextUi();
+      k.checkState(before);
+      await k.drag('target_handle', FAR_DRAG.dx, FAR_DRAG.dy, { state: before });
+      const settled = await settledTarget(k);
+      await sleep(1000);
+      const st = await k.nextUi();
+      k.checkState(st);
+      const moved = dist(settled.target, before.target);
+      const gap = dist(st.plate, st.target);
+      assert(moved > 0.1, `the far drag moved the target only ${mm(moved)}`);
+      // The check of the steps above, applied here, must fail: the plate did not follow.
+      const tol = FOLLOW_FRAC * Math.min(moved, dist(st.target, before.plate));
+      assert(gap > tol, `the plate reached an out-of-workspace target (${mm(gap)} from it, tolerance ${mm(tol)})`);
+      assert(dist(st.plate, before.plate) > 1e-3, 'the plate did not move at all during the far drag');
+      await k.screenshot('06-kinematic-unreachable.png');
+      k.assertNoErrors();
+      return `target ${pose(before.target)} → ${pose(st.target)}; plate stopped at ${pose(st.plate)}, ` +
+        `${mm(gap)} from the target (the follow check's tolerance would be ${mm(tol)})`;
+    });
+
+    await step('no console error, page error, panic or null/NaN during the run', async () => {
       await sleep(500);
-      s.assertNoErrors();
-      if (s.uiStates.length) {
-        const last = s.latestUi();
-        const nums = JSON.stringify(last).match(/null|NaN/g);
-        assert(!nums, `the last H4_UI state has null/NaN values: ${JSON.stringify(last).slice(0, 300)}`);
+      for (const x of sessions) {
+        x.assertNoErrors();
+        assert(x.uiStates.length > 0, `the ${x.label} page printed no H4_UI line`);
+        x.uiStates.forEach((u) => x.checkState(u));
       }
+      return `${sessions.map((x) => `${x.label}: ${x.uiStates.length} H4_UI lines`).join(', ')}`;
     });
   } finally {
     await browser.close().catch(() => {});
@@ -522,6 +855,7 @@ const hardStop = setTimeout(() => {
 }, 600_000);
 hardStop.unref();
 
+const tRun = Date.now();
 try {
   await main();
 } catch (e) {
@@ -529,5 +863,6 @@ try {
   console.log(`FAIL  setup: ${e?.stack ?? e}`);
 }
 console.log(`screenshots in ${SHOTS}`);
+console.log(`total ${((Date.now() - tRun) / 1000).toFixed(1)} s`);
 console.log(`${results.passed} passed, ${results.failed} failed, ${results.skipped} skipped`);
 process.exit(results.failed > 0 || results.passed === 0 ? 1 : 0);
