@@ -28,28 +28,19 @@ const TRAIL_LEN: usize = 400;
 /// Simulated time advanced by the Step button.
 pub const STEP_DURATION_S: f64 = 0.01;
 
-/// Longest plant step the app uses (s).
-const MAX_PLANT_STEP_S: f64 = 1e-4;
-
-/// Parameters and simulator configuration for the current settings. The plant step is the
-/// longest one, up to [`MAX_PLANT_STEP_S`], that divides ΔT and keeps the drive stable
-/// ([`SimConfig::stable_plant_step_s`]), so stiff gains run with a finer step instead of
-/// diverging.
+/// Parameters and simulator configuration for the current settings. The plant step is chosen
+/// by the core from the dynamics ([`h4_core::PlantStep::Auto`]): stiff gains run with a finer
+/// step instead of diverging.
 pub fn params_and_config(s: &Settings) -> (Params, SimConfig) {
     let mut params = Params::default();
     params.inertia.payload_kg = s.payload_kg;
-    let mut config = SimConfig {
+    let config = SimConfig {
         controller: s.controller,
         gains: s.gains,
         saturation: s.saturation,
         working_mode: s.working_mode,
         ..SimConfig::default()
     };
-    let longest = config.stable_plant_step_s(&params).min(MAX_PLANT_STEP_S);
-    let period = config.gains.sample_period_s;
-    // Bounded: ΔT ≤ 20 ms and the stable step ≥ 1.1e-5 s for the accepted gains.
-    let per_sample = (period / longest).ceil().clamp(1.0, 10_000.0);
-    config.plant_dt_s = period / per_sample;
     (params, config)
 }
 
@@ -258,7 +249,7 @@ impl Runner {
     fn plant_dt_s(&self) -> f64 {
         self.sim
             .as_ref()
-            .map_or(1e-4, |sim| sim.config().plant_dt_s)
+            .map_or(SimConfig::MAX_AUTO_STEP_S, Simulation::plant_dt_s)
     }
 
     /// Steps up to `duration_s` of simulated time; returns how much was simulated.
@@ -267,7 +258,7 @@ impl Runner {
             return 0.0;
         };
         let start_wall = web_time::Instant::now();
-        let dt = sim.config().plant_dt_s;
+        let dt = sim.plant_dt_s();
         let rated = sim.params().limits.rated_speed_rad_s;
         let t0 = sim.time_s();
         let end = t0 + duration_s;
@@ -335,5 +326,53 @@ impl Runner {
         self.last_frame.steps = steps;
         self.last_frame.step_cost_s = cost;
         simulated
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An hour of simulated Adept cycling, as a classroom PC left playing: every buffer stays
+    /// within its bound and the run neither halts nor drifts out of step with the cycle.
+    #[test]
+    fn an_hour_of_cycling_keeps_memory_bounded() {
+        let settings = Settings::default();
+        let mut runner = Runner::default();
+        runner.rebuild(&settings, None);
+        runner.playing = true;
+        let mut peak = (0, 0, 0);
+        for _ in 0..360 {
+            let done = runner.advance(10.0, &settings, None);
+            assert!((done - 10.0).abs() < 1e-6, "simulated {done} s of 10");
+            peak.0 = peak.0.max(runner.history.len());
+            peak.1 = peak.1.max(runner.records.len());
+            peak.2 = peak.2.max(runner.trail.len());
+        }
+        assert!(runner.error.is_none(), "{:?}", runner.error);
+        let t = runner.time_s();
+        assert!((t - 3600.0).abs() < 1e-3, "t = {t}");
+        // 30 s of plot history at 2 ms (trimmed in chunks: at most twice that), at most
+        // 2 × 30 000 export records, 400 trail points.
+        let history_max = 2 * (HISTORY_AGE_S / PLOT_SAMPLE_S).ceil() as usize + 1;
+        assert!(peak.0 <= history_max, "history {} > {history_max}", peak.0);
+        assert!(peak.1 <= 2 * EXPORT_MAX_RECORDS, "records {}", peak.1);
+        assert!(peak.2 <= TRAIL_LEN, "trail {}", peak.2);
+        // Every cycle of the hour counted: the loop stayed in step with Tc.
+        let cycles = (3600.0 / settings.cycle_time_s).floor() as u64;
+        assert!(
+            runner.metrics.completed.abs_diff(cycles) <= 1,
+            "{} cycles counted, {cycles} expected",
+            runner.metrics.completed
+        );
+        let last = runner
+            .metrics
+            .last
+            .as_ref()
+            .map(Metrics::worst_joint_error_rad);
+        assert!(
+            last.is_some_and(|e| e < 1e-3),
+            "last cycle's error {last:?}"
+        );
     }
 }

@@ -96,9 +96,11 @@ pub struct RunArgs {
     /// Controller sample period ΔT (s; default 0.001).
     #[arg(long, allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
-    /// Fixed plant integration step (s; default 1e-4; 1e-5..1e-2 and at most ΔT).
-    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
-    pub dt: f64,
+    /// Fixed plant integration step (s; 1e-5..1e-2, dividing ΔT). Without it the step is chosen
+    /// from the dynamics: ΔT when that is stable (1 ms with the paper's gains), shorter for a
+    /// stiff servo or friction.
+    #[arg(long, allow_negative_numbers = true)]
+    pub dt: Option<f64>,
     /// Write the time series as CSV to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
     pub csv: Option<PathBuf>,

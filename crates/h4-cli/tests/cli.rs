@@ -126,9 +126,12 @@ fn run_writes_a_complete_summary_and_csv() {
     assert!(lines.next().unwrap().starts_with("t_s,theta1_rad"));
     assert_eq!(
         lines.count(),
-        8401,
-        "initial state plus one row per 0.1 ms step"
+        841,
+        "initial state plus one row per 1 ms step (the automatic step for the paper's gains)"
     );
+    assert_eq!(v["plant_step"], "auto");
+    assert_eq!(v["plant_dt_s"], 1e-3);
+    assert_eq!(v["integrator"], "rk4");
 }
 
 #[test]
@@ -169,7 +172,10 @@ fn hostile_numbers_give_one_typed_line_not_a_crash() {
         "gains.sample_period_s must be in [0.0001, 0.02], got 0.5",
     );
     assert_one_line_error(&h4(&["run", "--dt", "1e-9"]), "plant step must be in");
-    assert_one_line_error(&h4(&["run", "--kv", "1000"]), "at most 1.10e-5 s is stable");
+    assert_one_line_error(
+        &h4(&["run", "--kv", "1000", "--dt", "1e-4"]),
+        "at most 1.10e-5 s is stable",
+    );
     // Was: accepted, then a parallel-singularity message said twice.
     let dir = temp_dir("huge");
     let path = dir.join("huge.json");
@@ -203,12 +209,12 @@ fn a_closed_stdout_ends_quietly() {
 
 #[test]
 fn csv_dash_streams_to_stdout() {
-    let o = h4(&["run", "--csv", "-", "--record-every", "100"]);
+    let o = h4(&["run", "--csv", "-", "--record-every", "10"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = stdout(&o);
     let mut lines = csv.lines();
     assert!(lines.next().unwrap().starts_with("t_s,theta1_rad"));
-    // 0.84 s at 0.1 ms, every 100th step, plus the initial state.
+    // 0.84 s at 1 ms, every 10th step, plus the initial state.
     assert_eq!(lines.count(), 85, "{csv:.200}");
     assert!(!PathBuf::from("-").exists(), "no file named '-'");
     // The human summary moved to stderr.

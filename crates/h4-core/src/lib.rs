@@ -58,6 +58,7 @@ pub use simulation::HaltReason;
 pub use simulation::Integrator;
 pub use simulation::Metrics;
 pub use simulation::PlantState;
+pub use simulation::PlantStep;
 pub use simulation::RunReport;
 pub use simulation::SimConfig;
 pub use simulation::SimError;

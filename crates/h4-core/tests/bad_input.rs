@@ -3,8 +3,8 @@
 
 use h4_core::{
     run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, HaltReason, IkError, Params, ParamsError,
-    PlatePose, PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation,
-    SingularityError, TrajectoryError, WorkingMode,
+    PlantStep, PlatePose, PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation,
+    SingularityError, StepFailure, TrajectoryError, WorkingMode,
 };
 
 fn adept_sim() -> Simulation {
@@ -99,7 +99,7 @@ fn invalid_gains_are_rejected_before_running() {
     };
     assert!(sim.set_config(config).is_err());
     config.gains = Gains::PAPER;
-    config.plant_dt_s = 0.0;
+    config.plant_step = PlantStep::Fixed(0.0);
     assert!(matches!(
         sim.set_config(config),
         Err(SimError::PlantStep { .. })
@@ -229,11 +229,19 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
     let err = sim
         .advance(6.0, |r| assert!(r.theta.is_finite()))
         .unwrap_err();
+    // Near the singularity either the halt check catches it or the plate can no longer be
+    // closed within a step; both are the loop's instability, with the plate turned far.
+    let alpha = sim.last_record().pose.alpha_rad;
     match err {
         SimError::Halted {
-            reason: HaltReason::ParallelSingularity { alpha_rad },
+            reason:
+                reason @ (HaltReason::ParallelSingularity { .. }
+                | HaltReason::Step(StepFailure::ForwardKinematics(_))),
             ..
-        } => assert!(alpha_rad < -1.0, "{alpha_rad}"),
+        } => {
+            assert!(reason.is_instability());
+            assert!(alpha < -1.0, "α = {alpha} rad");
+        }
         other => panic!("unexpected {other:?}"),
     }
 }

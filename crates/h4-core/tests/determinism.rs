@@ -48,7 +48,8 @@ fn the_same_run_twice_gives_byte_identical_csv() {
     // The comparison has something to compare: every step written, rows that change, the
     // torque limit reached, and as many fields in each row as in the header.
     let rows: Vec<&str> = first.lines().skip(1).collect();
-    assert_eq!(rows.len(), 4900);
+    let steps = (0.49 / fast_cycle().plant_dt_s()).round() as usize;
+    assert_eq!(rows.len(), steps);
     let columns = StepRecord::CSV_HEADER.split(',').count();
     assert_eq!(columns, 38);
     assert!(rows.iter().all(|r| r.split(',').count() == columns));

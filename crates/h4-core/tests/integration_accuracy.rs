@@ -2,7 +2,9 @@
 //! order of convergence of the plant integrators when the step is halved.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use h4_core::{AdeptCycle, DVec4, Integrator, Params, PlateTrajectory, SimConfig, Simulation};
+use h4_core::{
+    AdeptCycle, DVec4, Integrator, Params, PlantStep, PlateTrajectory, SimConfig, Simulation,
+};
 
 /// An Adept-cycle simulation from rest at its start, default parameters.
 fn adept_simulation(config: SimConfig, cycle_time_s: f64) -> Simulation {
@@ -19,7 +21,7 @@ fn adept_simulation(config: SimConfig, cycle_time_s: f64) -> Simulation {
 fn controller_samples_fall_on_multiples_of_the_sample_period() {
     for (dt_s, duration_s) in [(6.25e-5, 1.0), (1.25e-4, 2.0), (1e-4, 6.0)] {
         let config = SimConfig {
-            plant_dt_s: dt_s,
+            plant_step: PlantStep::Fixed(dt_s),
             ..SimConfig::default()
         };
         let per_sample = (config.gains.sample_period_s / dt_s).round() as usize;
@@ -55,8 +57,8 @@ fn controller_samples_fall_on_multiples_of_the_sample_period() {
 
 /// θ and θ̇ at the end of every controller sample period over one cycle.
 fn sampled_states(config: SimConfig, cycle_time_s: f64) -> Vec<(DVec4, DVec4)> {
-    let per_sample = (config.gains.sample_period_s / config.plant_dt_s).round() as usize;
     let mut sim = adept_simulation(config, cycle_time_s);
+    let per_sample = (config.gains.sample_period_s / sim.plant_dt_s()).round() as usize;
     let mut states = Vec::new();
     let mut step = 0usize;
     sim.advance(cycle_time_s, |r| {
@@ -83,7 +85,7 @@ fn max_angle_difference(run: &[(DVec4, DVec4)], reference: &[(DVec4, DVec4)]) ->
 fn step_halving(config: SimConfig, cycle_time_s: f64) -> ([f64; 3], [f64; 2]) {
     let reference = sampled_states(
         SimConfig {
-            plant_dt_s: 6.25e-5,
+            plant_step: PlantStep::Fixed(6.25e-5),
             integrator: Integrator::Rk4,
             ..config
         },
@@ -92,7 +94,7 @@ fn step_halving(config: SimConfig, cycle_time_s: f64) -> ([f64; 3], [f64; 2]) {
     let errors = [5e-4, 2.5e-4, 1.25e-4].map(|dt_s| {
         let run = sampled_states(
             SimConfig {
-                plant_dt_s: dt_s,
+                plant_step: PlantStep::Fixed(dt_s),
                 ..config
             },
             cycle_time_s,

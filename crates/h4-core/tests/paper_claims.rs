@@ -77,7 +77,8 @@ fn saturation_caps_the_torque_at_fourteen_newton_metres() {
 fn a_run_covers_one_cycle_and_keeps_the_closure() {
     let m = run(ControllerKind::Pd, 0.84, false);
     assert!((m.simulated_s - 0.84).abs() < 1e-9, "{}", m.simulated_s);
-    assert_eq!(m.steps(), 8400);
+    // The automatic plant step is ΔT = 1 ms for the paper's gains: 840 steps.
+    assert_eq!(m.steps(), 840);
     // Every recorded pose closes the legs at the recorded motor angles, checked by the spec's
     // geometry (common::SpecGeometry) rather than the core's closure residual, which FK drives
     // below 1e-12 m by construction. Catches a record pairing θ with a pose it does not close

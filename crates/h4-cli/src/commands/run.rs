@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use h4_core::{
-    run_cycle, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params, SimConfig,
-    StepRecord,
+    run_cycle, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params, PlantStep,
+    SimConfig, StepRecord,
 };
 use serde::Serialize;
 
@@ -18,8 +18,10 @@ pub struct Summary {
     pub controller: &'static str,
     pub cycle_time_s: f64,
     pub saturation: bool,
-    /// The plant's integrator and its fixed step (s).
+    /// The plant's integrator, how its step was chosen (`auto` or `fixed` by --dt), and the
+    /// step that ran (s).
     pub integrator: &'static str,
+    pub plant_step: &'static str,
     pub plant_dt_s: f64,
     #[serde(flatten)]
     pub metrics: Metrics,
@@ -48,19 +50,29 @@ pub fn config(args: &RunArgs) -> SimConfig {
         controller: args.controller.into(),
         gains,
         saturation: args.saturation == OnOff::On,
-        plant_dt_s: args.dt,
+        plant_step: args.dt.map_or(PlantStep::Auto, PlantStep::Fixed),
         ..SimConfig::default()
     }
 }
 
 impl Summary {
-    fn new(config: &SimConfig, cycle_time_s: f64, metrics: Metrics, wall_s: f64) -> Self {
+    fn new(
+        config: &SimConfig,
+        plant_dt_s: f64,
+        cycle_time_s: f64,
+        metrics: Metrics,
+        wall_s: f64,
+    ) -> Self {
         Self {
             controller: config.controller.name(),
             cycle_time_s,
             saturation: config.saturation,
             integrator: config.integrator.name(),
-            plant_dt_s: config.plant_dt_s,
+            plant_step: match config.plant_step {
+                PlantStep::Auto => "auto",
+                PlantStep::Fixed(_) => "fixed",
+            },
+            plant_dt_s,
             metrics,
             wall_s,
         }
@@ -75,10 +87,11 @@ pub fn simulate(
     record_every: usize,
 ) -> anyhow::Result<(Vec<StepRecord>, Summary)> {
     let cycle = AdeptCycle::new(cycle_time_s)?;
+    let plant_dt_s = config.plant_dt_s(&params);
     let start = std::time::Instant::now();
     let report = run_cycle_recorded(params, config, cycle, record_every)?;
     let wall_s = start.elapsed().as_secs_f64();
-    let summary = Summary::new(&config, cycle_time_s, report.metrics, wall_s);
+    let summary = Summary::new(&config, plant_dt_s, cycle_time_s, report.metrics, wall_s);
     Ok((report.records, summary))
 }
 
@@ -91,6 +104,7 @@ fn simulate_streaming(
     mut csv: Option<&mut Sink>,
 ) -> anyhow::Result<Summary> {
     let cycle = AdeptCycle::new(args.cycle_time)?;
+    let plant_dt_s = config.plant_dt_s(&params);
     let every = args.record_every.max(1);
     if let Some(out) = csv.as_deref_mut() {
         out.line(StepRecord::CSV_HEADER)?;
@@ -108,7 +122,13 @@ fn simulate_streaming(
     if let Some(e) = write_error {
         return Err(e).context("cannot write the CSV");
     }
-    Ok(Summary::new(&config, args.cycle_time, metrics, wall_s))
+    Ok(Summary::new(
+        &config,
+        plant_dt_s,
+        args.cycle_time,
+        metrics,
+        wall_s,
+    ))
 }
 
 pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {

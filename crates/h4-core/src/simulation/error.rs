@@ -22,6 +22,8 @@ pub enum SimError {
         min_s: f64,
         max_s: f64,
     },
+    #[error("the plant step {value_s:?} s must divide ΔT = {sample_period_s:?} s a whole number of times")]
+    StepNotDivisor { value_s: f64, sample_period_s: f64 },
     /// The servo and friction are too stiff for the plant step: explicit integration would blow
     /// up (see [`crate::SimConfig::stable_plant_step_s`]).
     #[error("the plant step {value_s:?} s is too long for these gains and friction: at most {max_s:.2e} s is stable")]

@@ -3,13 +3,13 @@
 
 use glam::DVec4;
 
+use super::config::SimConfig;
 use super::error::{HaltReason, SimError};
-use super::integrator::{integrate_from, Integrator, PlantState};
+use super::integrator::{integrate_from, PlantState};
 use super::interpolation::JointInterpolant;
 use super::StepRecord;
-use crate::control::Gains;
 use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
-use crate::dynamics::{Plant, PlantOptions, SimplifiedModel};
+use crate::dynamics::{Plant, SimplifiedModel};
 use crate::kinematics::{Configuration, Robot, WorkingMode};
 use crate::params::Params;
 use crate::pose::PlatePose;
@@ -29,37 +29,6 @@ const HALT_SERIAL_MARGIN: f64 = 0.005;
 /// Points checked along a trajectory before it is accepted.
 const REACH_CHECK_SAMPLES: usize = 400;
 
-/// How the simulation is run; every field can change between steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(default))]
-pub struct SimConfig {
-    pub controller: ControllerKind,
-    pub gains: Gains,
-    /// Clip the driver torque at ±max torque.
-    pub saturation: bool,
-    /// Plant integration step (1e-4 s), in [`SimConfig::PLANT_STEP_RANGE_S`], no longer than ΔT
-    /// nor than [`SimConfig::stable_plant_step_s`].
-    pub plant_dt_s: f64,
-    pub integrator: Integrator,
-    pub plant: PlantOptions,
-    pub working_mode: WorkingMode,
-}
-
-impl Default for SimConfig {
-    fn default() -> Self {
-        Self {
-            controller: ControllerKind::Dynamic,
-            gains: Gains::PAPER,
-            saturation: true,
-            plant_dt_s: 1e-4,
-            integrator: Integrator::Rk4,
-            plant: PlantOptions::default(),
-            working_mode: WorkingMode::ELBOW_OUT,
-        }
-    }
-}
-
 /// A running simulation of the H4 under one of the paper's controllers.
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -67,6 +36,8 @@ pub struct Simulation {
     plant: Plant,
     model: SimplifiedModel,
     config: SimConfig,
+    /// The plant step `config` resolves to (s).
+    plant_dt_s: f64,
     trajectory: PlateTrajectory,
     /// Simulation time at which the trajectory's time 0 falls.
     trajectory_start_s: f64,
@@ -91,7 +62,7 @@ impl Simulation {
         trajectory: PlateTrajectory,
     ) -> Result<Self, SimError> {
         let robot = Robot::new(params)?;
-        config.validate(robot.params())?;
+        let plant_dt_s = config.validate(robot.params())?;
         check_reachable(&robot, &trajectory, config.working_mode)?;
         let start = robot
             .joint_reference(&trajectory.sample(0.0), config.working_mode)
@@ -108,6 +79,7 @@ impl Simulation {
             plant,
             model,
             config,
+            plant_dt_s,
             trajectory,
             trajectory_start_s: 0.0,
             state,
@@ -134,6 +106,11 @@ impl Simulation {
 
     pub fn config(&self) -> &SimConfig {
         &self.config
+    }
+
+    /// The plant integration step in use (s).
+    pub fn plant_dt_s(&self) -> f64 {
+        self.plant_dt_s
     }
 
     pub fn trajectory(&self) -> &PlateTrajectory {
@@ -193,7 +170,7 @@ impl Simulation {
     /// Switches controller, gains, saturation or plant step (validated; takes effect at the
     /// next step). Plant options take effect at once.
     pub fn set_config(&mut self, config: SimConfig) -> Result<(), SimError> {
-        config.validate(self.robot.params())?;
+        let plant_dt_s = config.validate(self.robot.params())?;
         if config.working_mode != self.config.working_mode {
             check_reachable(&self.robot, &self.trajectory, config.working_mode)?;
         }
@@ -206,6 +183,7 @@ impl Simulation {
                 .min(self.time_s + config.gains.sample_period_s);
         }
         self.config = config;
+        self.plant_dt_s = plant_dt_s;
         Ok(())
     }
 
@@ -217,11 +195,12 @@ impl Simulation {
             return Ok(());
         }
         let robot = Robot::new(params)?;
-        self.config.validate(robot.params())?;
+        let plant_dt_s = self.config.validate(robot.params())?;
         check_reachable(&robot, &self.trajectory, self.config.working_mode)?;
         self.plant = Plant::new(robot.params(), self.config.plant);
         self.model = SimplifiedModel::new(robot.params());
         self.robot = robot;
+        self.plant_dt_s = plant_dt_s;
         Ok(())
     }
 
@@ -270,7 +249,7 @@ impl Simulation {
         Ok(())
     }
 
-    /// One plant step of `plant_dt_s`. After a halt every call returns the halt.
+    /// One plant step of [`Self::plant_dt_s`]. After a halt every call returns the halt.
     pub fn step(&mut self) -> Result<&StepRecord, SimError> {
         if let Some(h) = &self.halted {
             return Err(h.clone());
@@ -293,7 +272,7 @@ impl Simulation {
     ) -> Result<usize, SimError> {
         let end = self.time_s + duration_s.max(0.0);
         let mut steps = 0;
-        while self.time_s + 0.5 * self.config.plant_dt_s < end {
+        while self.time_s + 0.5 * self.plant_dt_s < end {
             on_step(self.step()?);
             steps += 1;
         }
@@ -301,7 +280,7 @@ impl Simulation {
     }
 
     fn try_step(&mut self) -> Result<(), SimError> {
-        let dt = self.config.plant_dt_s;
+        let dt = self.plant_dt_s;
         // Sample at the step start nearest the sample instant. The clock and the sample instants
         // are both running sums of rounded increments and drift apart by many ulps (by 6e-14 s
         // after 0.7 s with 62.5 µs steps, by 1e-13 s after 6 s with 0.1 ms steps), so a tolerance
@@ -448,56 +427,6 @@ fn rest_record(state: &PlantState) -> StepRecord {
         saturated: [false; 4],
         over_speed: [false; 4],
         closure_error_m: 0.0,
-    }
-}
-
-impl SimConfig {
-    /// Plant steps accepted (s): 10 µs to 10 ms (and never longer than ΔT).
-    pub const PLANT_STEP_RANGE_S: core::ops::RangeInclusive<f64> = 1e-5..=1e-2;
-    /// |h·λ| kept below this on the fastest decay rate λ; explicit RK4 is stable to 2.78 on the
-    /// negative real axis, semi-implicit Euler to 2.
-    const STABILITY_FACTOR: f64 = 1.5;
-
-    /// The longest plant step that integrates the stiffest decay of the drive stably: the servo
-    /// Kv (eq. 6), viscous friction and the Coulomb smoothing slope act as a damping of at most
-    /// (Kv + c + τc/ε) on an inertia of at least i_mot + I_arm (the rods and plate only add
-    /// inertia), so λ ≤ (Kv + c + τc/ε)/(i_mot + I_arm).
-    pub fn stable_plant_step_s(&self, params: &Params) -> f64 {
-        let f = &params.friction;
-        let i = &params.inertia;
-        let mut damping = self.gains.kv_nm_per_rad_s;
-        if self.plant.friction {
-            damping += f.viscous_nm_per_rad_s + f.coulomb_nm / f.coulomb_smoothing_rad_s;
-        }
-        let rate = damping / (i.motor_inertia_kgm2 + i.arm_inertia_kgm2);
-        let factor = match self.integrator {
-            Integrator::Rk4 => Self::STABILITY_FACTOR,
-            Integrator::SemiImplicitEuler => Self::STABILITY_FACTOR * 2.0 / 2.78,
-        };
-        factor / rate
-    }
-
-    /// Gains in range; plant step in range, not longer than ΔT, and stable for the drive.
-    pub fn validate(&self, params: &Params) -> Result<(), SimError> {
-        self.gains.validate()?;
-        let range = &Self::PLANT_STEP_RANGE_S;
-        let max_s = self.gains.sample_period_s.min(*range.end());
-        let dt = self.plant_dt_s;
-        if !(dt.is_finite() && dt >= *range.start() && dt <= max_s) {
-            return Err(SimError::PlantStep {
-                value_s: dt,
-                min_s: *range.start(),
-                max_s,
-            });
-        }
-        let stable_s = self.stable_plant_step_s(params);
-        if dt > stable_s {
-            return Err(SimError::TooStiff {
-                value_s: dt,
-                max_s: stable_s,
-            });
-        }
-        Ok(())
     }
 }
 
