@@ -366,3 +366,33 @@ fn hand_picked_links() {
         assert_eq!(verdict, Verdict::Refused, "{text:?} accepted");
     }
 }
+
+/// Every file the link fuzzer kept (`fuzz/corpus/link`, see `fuzz/README.md`), through the
+/// same checks as the properties and the fuzz target.
+#[test]
+fn link_fuzz_corpus_replays_cleanly() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/link");
+    let mut files = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.unwrap().path())
+        .collect::<Vec<_>>();
+    files.sort();
+    assert!(
+        files.len() >= 10,
+        "only {} corpus files in {}",
+        files.len(),
+        dir.display()
+    );
+    let mut accepted = 0;
+    let mut failures = Vec::new();
+    for path in &files {
+        let bytes = std::fs::read(path).unwrap();
+        match link_input::link(&String::from_utf8_lossy(&bytes)) {
+            Ok(Verdict::Accepted(_)) => accepted += 1,
+            Ok(Verdict::Refused) => {}
+            Err(e) => failures.push(format!("{}: {e}", path.display())),
+        }
+    }
+    assert!(accepted > 0, "no corpus file is an accepted link");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

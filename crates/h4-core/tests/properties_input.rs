@@ -698,3 +698,142 @@ proptest! {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Fuzz corpus
+// ---------------------------------------------------------------------------------------------
+
+/// Every file the parameter fuzzer kept (`fuzz/corpus/params`, see `fuzz/README.md`), through
+/// the same checks as the properties and the fuzz target.
+#[test]
+fn params_fuzz_corpus_replays_cleanly() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/params");
+    let mut files = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| entry.unwrap().path())
+        .collect::<Vec<_>>();
+    files.sort();
+    assert!(
+        files.len() >= 10,
+        "only {} corpus files in {}",
+        files.len(),
+        dir.display()
+    );
+    let mut accepted = 0;
+    let mut failures = Vec::new();
+    for path in &files {
+        let bytes = std::fs::read(path).unwrap();
+        let text = String::from_utf8_lossy(&bytes);
+        match input::params_text(&text, RUN_S, KnownBugs::from_env()) {
+            Ok(Some(_)) => accepted += 1,
+            Ok(None) => {}
+            Err(e) => failures.push(format!("{}: {e}", path.display())),
+        }
+    }
+    assert!(accepted > 0, "no corpus file is an accepted parameter file");
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+/// An outcome of a parameter file with the details taken out (numbers, names, quoted text,
+/// what follows a parenthesis): the JSON error kind, the validation error kind, or how the
+/// runs of an accepted file end.
+fn outcome_class(text: &str) -> String {
+    fn blur(message: &str) -> String {
+        let mut m = message.replace("inf", "#").replace("NaN", "#");
+        for cut in [" at line", ", expected", " ("] {
+            if let Some(i) = m.find(cut) {
+                m.truncate(i);
+            }
+        }
+        let mut out = String::new();
+        let mut quote = None;
+        let mut chars = m.chars().peekable();
+        while let Some(c) = chars.next() {
+            match quote {
+                Some(q) if c == q => {
+                    quote = None;
+                    out.push(c);
+                }
+                Some(_) => {}
+                None if c == '"' || c == '`' => {
+                    quote = Some(c);
+                    out.push(c);
+                    out.push('_');
+                }
+                None if c.is_ascii_digit()
+                    || (c == '-'
+                        && chars
+                            .peek()
+                            .is_some_and(|d| d.is_ascii_digit() || *d == '#')) =>
+                {
+                    while chars
+                        .peek()
+                        .is_some_and(|d| d.is_ascii_digit() || ".eE+-#".contains(*d))
+                    {
+                        chars.next();
+                    }
+                    out.push('#');
+                }
+                None => out.push(c),
+            }
+        }
+        // The field a validation error names.
+        match out.find(" must ") {
+            Some(i) if !out[..i].contains(' ') => format!("a field{}", &out[i..]),
+            _ => out,
+        }
+    }
+    match Params::from_json(text) {
+        Err(e) => blur(&e.to_string()),
+        Ok(params) => match input::accepted_params(&params, RUN_S, KnownBugs::Skip) {
+            Ok(ends) => {
+                let ends = ends.iter().map(|e| match e {
+                    input::RunEnd::Completed { .. } => "runs".to_owned(),
+                    input::RunEnd::Halted { reason, .. } => format!("halts: {}", blur(reason)),
+                    input::RunEnd::Refused(r) => format!("refused: {}", blur(r)),
+                    input::RunEnd::KnownBug(b) => format!("known bug: {b}"),
+                });
+                format!("accepted; {}", ends.collect::<Vec<_>>().join("; "))
+            }
+            Err(e) => format!("breaks an invariant: {e}"),
+        },
+    }
+}
+
+/// Picks `fuzz/corpus/params`: from the directories in `H4_CORPUS_FROM` (`:`-separated
+/// scratch corpora of the fuzzers, see `fuzz/README.md`), the smallest file of at most
+/// 1100 bytes for each [`outcome_class`], copied into `H4_CORPUS_TO`.
+#[test]
+#[ignore = "a tool: picks the kept parameter corpus from fuzzer runs"]
+fn pick_params_corpus() {
+    let (Ok(from), Ok(to)) = (
+        std::env::var("H4_CORPUS_FROM"),
+        std::env::var("H4_CORPUS_TO"),
+    ) else {
+        panic!("set H4_CORPUS_FROM and H4_CORPUS_TO");
+    };
+    let mut best = std::collections::BTreeMap::<String, (usize, std::path::PathBuf)>::new();
+    for dir in from.split(':') {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            let bytes = std::fs::read(&path).unwrap();
+            if bytes.len() > 1100 {
+                continue;
+            }
+            let class = outcome_class(&String::from_utf8_lossy(&bytes));
+            let slot = best.entry(class).or_insert((usize::MAX, path.clone()));
+            if bytes.len() < slot.0 {
+                *slot = (bytes.len(), path);
+            }
+        }
+    }
+    std::fs::create_dir_all(&to).unwrap();
+    for (class, (len, path)) in &best {
+        println!("{len:5} B  {class}");
+        std::fs::copy(
+            path,
+            std::path::Path::new(&to).join(path.file_name().unwrap()),
+        )
+        .unwrap();
+    }
+    println!("{} files", best.len());
+}
