@@ -7,6 +7,7 @@ use crate::clipboard::{self, CopyOutcome, PendingCopy};
 use crate::command::Command;
 use crate::e2e::{Reporter, UiState, WidgetRects};
 use crate::error::{describe, ExportError, TargetError};
+use crate::frame_clock::FrameClock;
 use crate::robot_scene::{self, HEIGHT_HANDLE_OFFSET_M, HEIGHT_HANDLE_RADIUS_M, TARGET_RADIUS_M};
 use crate::runner::Runner;
 use crate::settings::{Mode, Settings, TARGET_BOUNDS};
@@ -35,6 +36,8 @@ pub struct H4App {
     pending_copy: Option<(PendingCopy, String)>,
     /// The "About the model" window is open.
     show_about: bool,
+    /// The app's own CPU time per frame.
+    frame_clock: FrameClock,
 }
 
 impl H4App {
@@ -88,6 +91,7 @@ impl H4App {
             reporter: Reporter::default(),
             pending_copy: None,
             show_about: false,
+            frame_clock: FrameClock::default(),
         };
         if app.robot.is_none() {
             app.notices
@@ -167,6 +171,7 @@ impl H4App {
     /// Advances the simulation by this frame's wall time. Called before the UI is built, never
     /// while painting.
     pub fn tick(&mut self, ctx: &egui::Context) {
+        self.frame_clock.start();
         let dt = ctx.input(|i| f64::from(i.stable_dt));
         self.runner.frame(dt, &self.settings);
         if self.runner.playing {
@@ -243,9 +248,11 @@ impl H4App {
                 plot_points: self.runner.history.len(),
                 plate,
                 target: self.settings.target,
+                frame_cpu_ms: self.frame_clock.median_ms(),
                 widgets,
             },
         );
+        self.frame_clock.stop();
     }
 
     fn measures(&self, displayed: Option<(DVec4, PlatePose)>) -> Option<SingularityMeasures> {
@@ -279,12 +286,15 @@ impl H4App {
         egui::Panel::bottom("status_bar").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.label(egui::RichText::new(&self.backend).small().weak());
+                if let Some(ms) = self.frame_clock.median_ms() {
+                    ui.separator();
+                    ui.label(egui::RichText::new(format!("frame CPU: {ms:.1} ms")).small().weak())
+                        .on_hover_text("The app's own time per frame (logic, UI, plots, scene), median of the last 60 frames; drawing on the GPU is not in it");
+                }
                 if self.settings.mode.is_dynamic() {
                     ui.separator();
-                    let f = self.runner.last_frame;
                     let cost_ms = self.runner.cost_per_sim_s * 1e3;
-                    let mut text = format!("simulation: {cost_ms:.0} ms per simulated s");
-                    let _ = f;
+                    let mut text = format!("simulation: {cost_ms:.1} ms per simulated s");
                     if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
                         text.push_str(&format!(
                             " · running at {:.0} % of the requested speed",

@@ -26,6 +26,8 @@ pub struct UiState {
     pub plot_points: usize,
     pub plate: PlatePose,
     pub target: PlatePose,
+    /// Median CPU time of the app's recent frames (ms).
+    pub frame_cpu_ms: Option<f64>,
     pub widgets: WidgetRects,
 }
 
@@ -91,6 +93,7 @@ impl Reporter {
             "plot_points": state.plot_points,
             "plate": pose_json(&state.plate),
             "target": pose_json(&state.target),
+            "frame_cpu_ms": state.frame_cpu_ms,
             "widgets": widgets,
         });
         log::info!("H4_UI {json}");

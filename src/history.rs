@@ -32,6 +32,40 @@ impl Series {
     pub fn len(&self) -> usize {
         self.points.len()
     }
+
+    /// The points in [from_x, to_x] reduced to at most two per column of `columns` equal
+    /// columns: the lowest and highest of each, in time order. A line through them looks the
+    /// same at that width as one through every point, and its cost no longer grows with the
+    /// window or the history.
+    pub fn decimated(&self, from_x: f64, to_x: f64, columns: usize) -> Vec<PlotPoint> {
+        let points = self.since(from_x);
+        let columns = columns.max(1);
+        if points.len() <= 2 * columns || to_x <= from_x {
+            return points.to_vec();
+        }
+        let width = (to_x - from_x) / columns as f64;
+        let mut out = Vec::with_capacity(2 * columns + 2);
+        let column = |chunk: &[PlotPoint], out: &mut Vec<PlotPoint>| {
+            let lowest = chunk.iter().min_by(|a, b| a.y.total_cmp(&b.y));
+            let highest = chunk.iter().max_by(|a, b| a.y.total_cmp(&b.y));
+            if let (Some(lo), Some(hi)) = (lowest, highest) {
+                let (first, second) = if lo.x <= hi.x { (lo, hi) } else { (hi, lo) };
+                out.push(*first);
+                if second.x != first.x {
+                    out.push(*second);
+                }
+            }
+        };
+        let mut start = 0;
+        while start < points.len() {
+            let k = ((points[start].x - from_x) / width).floor();
+            let edge = from_x + (k + 1.0) * width;
+            let len = points[start..].partition_point(|p| p.x < edge).max(1);
+            column(&points[start..start + len], &mut out);
+            start += len;
+        }
+        out
+    }
 }
 
 /// Plot data of one run, in display units: mrad, mm, N·m, rad/s; x is simulated time (s).
@@ -103,6 +137,25 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimation_keeps_each_columns_extremes() {
+        let mut s = Series::default();
+        // A 50 Hz sine over 2 s at 1 ms: 2000 points, 100 periods.
+        for k in 0..2000 {
+            let t = f64::from(k) * 1e-3;
+            s.push(t, (t * 50.0 * std::f64::consts::TAU).sin(), 10_000);
+        }
+        let d = s.decimated(0.0, 2.0, 250);
+        assert!(d.len() <= 500, "{}", d.len());
+        assert!(d.windows(2).all(|w| w[0].x < w[1].x), "in time order");
+        // The envelope survives: the peaks are still there.
+        let max = d.iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        let min = d.iter().map(|p| p.y).fold(f64::MAX, f64::min);
+        assert!(max > 0.99 && min < -0.99, "{min} {max}");
+        // Few points are passed through untouched.
+        assert_eq!(s.decimated(0.0, 2.0, 5000).len(), 2000);
+    }
 
     #[test]
     fn series_stays_bounded_and_sorted() {

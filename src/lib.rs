@@ -8,6 +8,7 @@ mod command;
 mod e2e;
 mod error;
 mod export;
+mod frame_clock;
 mod history;
 mod link;
 mod presets;
@@ -24,3 +25,6 @@ pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;
 pub use settings::Settings;
+pub use settings::{
+    TargetBounds, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, TARGET_BOUNDS,
+};

@@ -396,3 +396,22 @@ fn link_fuzz_corpus_replays_cleanly() {
     assert!(accepted > 0, "no corpus file is an accepted link");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The copy of the ranges in `link_input` (shared with the fuzz crate) is the app's own.
+#[test]
+fn the_copied_ranges_are_the_apps() {
+    use h4_core::Gains;
+    let pair = |r: &core::ops::RangeInclusive<f64>| (*r.start(), *r.end());
+    let b = &h4_sim::TARGET_BOUNDS;
+    assert_eq!(ranges::X_M, pair(&b.x_m));
+    assert_eq!(ranges::Y_M, pair(&b.y_m));
+    assert_eq!(ranges::Z_M, pair(&b.z_m));
+    assert_eq!(ranges::ALPHA_RAD, pair(&b.alpha_rad));
+    assert_eq!(ranges::KP_PER_S, pair(&Gains::KP_RANGE_PER_S));
+    assert_eq!(ranges::KD, pair(&Gains::KD_RANGE));
+    assert_eq!(ranges::KV_NM_PER_RAD_S, pair(&Gains::KV_RANGE_NM_PER_RAD_S));
+    assert_eq!(ranges::SAMPLE_PERIOD_S, pair(&Gains::SAMPLE_PERIOD_RANGE_S));
+    assert_eq!(ranges::PAYLOAD_KG, pair(&h4_sim::PAYLOAD_RANGE_KG));
+    assert_eq!(ranges::CYCLE_TIME_S, pair(&h4_sim::CYCLE_TIME_RANGE_S));
+    assert_eq!(ranges::PLAYBACK_SPEED, pair(&h4_sim::PLAYBACK_SPEED_RANGE));
+}

@@ -161,6 +161,10 @@ fn chart_ui(
     follow: bool,
     size: egui::Vec2,
 ) {
+    // While following, one column per physical pixel of the chart's width; paused, every point
+    // (the user may zoom in, and a paused chart is not redrawn every frame).
+    let columns = (size.x * ui.ctx().pixels_per_point()).ceil().max(1.0) as usize;
+    let points = |series| chart_points(series, follow, from, to, columns);
     Plot::new(c.id)
         .width(size.x)
         .height(size.y)
@@ -180,7 +184,7 @@ fn chart_ui(
                     .filter(|(_, off)| !**off)
                 {
                     plot_ui.line(
-                        Line::new("", PlotPoints::Borrowed(series.since(from)))
+                        Line::new("", points(series))
                             .color(color.gamma_multiply(0.35))
                             .width(1.0)
                             .allow_hover(false),
@@ -195,11 +199,7 @@ fn chart_ui(
                 .zip(hidden)
                 .filter(|(_, off)| !**off)
             {
-                plot_ui.line(
-                    Line::new(*name, PlotPoints::Borrowed(series.since(from)))
-                        .color(*color)
-                        .width(1.5),
-                );
+                plot_ui.line(Line::new(*name, points(series)).color(*color).width(1.5));
             }
             if let Some(limit) = c.limit.filter(|l| l.is_finite()) {
                 for y in [limit, -limit] {
@@ -212,6 +212,20 @@ fn chart_ui(
                 }
             }
         });
+}
+
+fn chart_points(
+    series: &Series,
+    follow: bool,
+    from: f64,
+    to: f64,
+    columns: usize,
+) -> PlotPoints<'_> {
+    if follow {
+        PlotPoints::Owned(series.decimated(from, to, columns))
+    } else {
+        PlotPoints::Borrowed(series.since(from))
+    }
 }
 
 /// Grid lines at 1-2-5 steps with about four to six labelled values over the visible range.

@@ -8,8 +8,9 @@
 
 use super::api::{decode, encode, Settings};
 
-/// The ranges `src/link.rs` accepts (the constants of `src/settings.rs`, which the app does not
-/// export, and the pose ranges written in `decode`), in the units of [`Settings`].
+/// The ranges `src/link.rs` accepts, in the units of [`Settings`]: a copy, so the fuzz crate
+/// (which does not build the app) has them too; `tests/properties_link.rs` checks it against the
+/// app's own constants (`h4_sim::TARGET_BOUNDS`, `h4_core::Gains`, …).
 pub mod ranges {
     pub const KP_PER_S: (f64, f64) = (0.0, 10_000.0);
     pub const KD: (f64, f64) = (0.0, 100.0);
@@ -19,9 +20,9 @@ pub mod ranges {
     pub const PAYLOAD_KG: (f64, f64) = (0.0, 2.0);
     pub const CYCLE_TIME_S: (f64, f64) = (0.3, 1.5);
     pub const PLAYBACK_SPEED: (f64, f64) = (0.01, 1.0);
-    pub const X_M: (f64, f64) = (-1.0, 1.0);
-    pub const Y_M: (f64, f64) = (-1.0, 1.0);
-    pub const Z_M: (f64, f64) = (-1.5, 0.5);
+    pub const X_M: (f64, f64) = (-0.6, 0.6);
+    pub const Y_M: (f64, f64) = (-0.6, 0.6);
+    pub const Z_M: (f64, f64) = (-1.0, 0.0);
     /// α in radians (the link carries degrees, −180..=180).
     pub const ALPHA_RAD: (f64, f64) = (-std::f64::consts::PI, std::f64::consts::PI);
 }

@@ -96,7 +96,7 @@ pub struct RunArgs {
     /// Controller sample period ΔT (s; default 0.001).
     #[arg(long, allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
-    /// Fixed plant integration step (s; 1e-5..1e-2, dividing ΔT). Without it the step is chosen
+    /// Fixed plant integration step (s; 5e-6..1e-2, dividing ΔT). Without it the step is chosen
     /// from the dynamics: ΔT when that is stable (1 ms with the paper's gains), shorter for a
     /// stiff servo or friction.
     #[arg(long, allow_negative_numbers = true)]

@@ -59,11 +59,16 @@ fn dynamics(c: &mut Criterion) {
 fn whole_cycle(c: &mut Criterion) {
     let mut group = c.benchmark_group("adept_cycle");
     group.sample_size(20);
-    for (name, tc) in [("dynamic_0.84s", 0.84), ("dynamic_0.49s", 0.49)] {
-        let config = SimConfig {
-            controller: ControllerKind::Dynamic,
-            ..SimConfig::default()
-        };
+    let auto = SimConfig {
+        controller: ControllerKind::Dynamic,
+        ..SimConfig::default()
+    };
+    let fixed = auto.with_fixed_step(1e-4);
+    for (name, tc, config) in [
+        ("dynamic_0.84s", 0.84, auto),
+        ("dynamic_0.49s", 0.49, auto),
+        ("dynamic_0.84s_fixed_0.1ms", 0.84, fixed),
+    ] {
         let cycle = AdeptCycle::new(tc).unwrap();
         group.bench_function(name, |b| {
             b.iter(|| {

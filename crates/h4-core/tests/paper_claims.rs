@@ -101,7 +101,7 @@ fn a_run_covers_one_cycle_and_keeps_the_closure() {
             }
         })
         .unwrap();
-    assert_eq!(steps, 8400);
-    // FK's tolerance is 1e-12 m (1e-16 m seen); one step of motion is ~1e-4 m.
+    assert_eq!(steps, 840);
+    // FK's tolerance is 1e-12 m (1e-16 m seen); one step of motion is ~1e-3 m.
     assert!(worst < 2e-12, "closure error {worst:e} m");
 }

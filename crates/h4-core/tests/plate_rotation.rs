@@ -54,7 +54,7 @@ fn worst_alpha_error(records: &[StepRecord]) -> f64 {
 #[test]
 fn dynamic_control_tracks_a_turning_plate() {
     let records = run(ControllerKind::Dynamic);
-    assert_eq!(records.len(), 8400);
+    assert_eq!(records.len(), 840, "one record per 1 ms (automatic) step");
     let move_s = AdeptCycle::new(CYCLE_S).unwrap().move_time_s();
     // Mid dwell at E, and at the end of the dwell back at S.
     let at_place = alpha_at(&records, 0.02 + move_s + 0.01);

@@ -127,7 +127,9 @@ fn leaves() -> Vec<Leaf> {
     let value = serde_json::to_value(Params::default()).unwrap();
     let mut out = Vec::new();
     walk(&value, &mut Vec::new(), &mut out);
-    assert!(out.len() >= 30, "only {} numeric fields found", out.len());
+    // 28 robot fields, the home position counted as one array leaf (the gains are not robot
+    // parameters).
+    assert!(out.len() >= 26, "only {} numeric fields found", out.len());
     out
 }
 
@@ -423,7 +425,6 @@ fn each_field_at_each_edge_value_is_refused_or_runs_finite() {
 /// "positive" and the dynamic controller's Kv⁻¹τd overflows; Kd = f64::MAX passes (no upper
 /// bound) and Kd·ė overflows.
 #[test]
-#[ignore = "known bug: gains have no upper bound and Kv no lower one (see input::known_bug_gains)"]
 fn known_bug_gains_are_refused_or_run_finite() {
     let failures = [
         Gains {
@@ -464,7 +465,6 @@ fn known_bug_gains_are_refused_or_run_finite() {
 /// overflows to ∞ in the records; and a subnormal Kv (5e-324) passes as "positive". Run with `cargo test -- --ignored`; remove the `ignore` (and the entries in
 /// `input::known_bug_params`) once validation refuses them.
 #[test]
-#[ignore = "known bug: validation has no upper bounds (see input::known_bug_params)"]
 fn known_bug_parameter_files_are_refused_or_run_finite() {
     let files = [
         r#"{"geometry":{"arm_length_m":1e308}}"#,
@@ -556,7 +556,6 @@ fn ik_of_non_finite_poses_and_huge_angles_is_typed() {
 /// `cargo test -- --ignored`; remove the `ignore` (and `input::known_bug_pose`) once IK
 /// refuses huge input.
 #[test]
-#[ignore = "known bug: IK gives NaN angles for huge poses (see input::known_bug_pose)"]
 fn known_bug_ik_of_huge_poses_is_a_typed_error() {
     let robot = Robot::new(Params::default()).unwrap();
     let mut failures = Vec::new();
@@ -618,16 +617,14 @@ fn controller() -> impl Strategy<Value = ControllerKind> {
 enum Expect {
     Start,
     ParamsError,
-    PlantStepError,
 }
 
+/// With the automatic plant step every documented-valid gain set starts.
 fn expect_start(gains: &Gains) -> Expect {
-    if !input::gains_documented_valid(gains) {
-        Expect::ParamsError
-    } else if gains.sample_period_s < SimConfig::default().plant_dt_s {
-        Expect::PlantStepError
-    } else {
+    if input::gains_documented_valid(gains) {
         Expect::Start
+    } else {
+        Expect::ParamsError
     }
 }
 
@@ -648,9 +645,7 @@ proptest! {
         let params = Params::default();
         match (expect_start(&gains), Simulation::new(params.clone(), config, trajectory)) {
             (Expect::ParamsError, Err(SimError::Params(ParamsError::NotFinite { .. }
-                | ParamsError::NotPositive { .. }
-                | ParamsError::Negative { .. })))
-            | (Expect::PlantStepError, Err(SimError::PlantStep { .. })) => {}
+                | ParamsError::OutOfRange { .. }))) => {}
             (Expect::Start, Ok(_)) => {
                 let end = input::run_short(&params, config, trajectory, RUN_S, KnownBugs::from_env())
                     .map_err(fail)?;
@@ -677,7 +672,7 @@ proptest! {
         let config = SimConfig { controller, gains, saturation, ..before };
         let result = sim.set_config(config);
         match expect_start(&gains) {
-            Expect::ParamsError | Expect::PlantStepError => {
+            Expect::ParamsError => {
                 prop_assert!(result.is_err(), "{gains:?} accepted");
                 prop_assert_eq!(*sim.config(), before);
             }
@@ -694,7 +689,7 @@ proptest! {
         });
         prop_assert!(bad.is_none(), "{gains:?}: non-finite record {bad:?}");
         if let Err(e) = run {
-            prop_assert!(matches!(e, SimError::Diverged { .. }), "{e:?}");
+            prop_assert!(matches!(e, SimError::Halted { .. }), "{e:?}");
         }
     }
 }

@@ -26,7 +26,7 @@ pub fn run_cycle(
     let mut sim = Simulation::new(params, config, PlateTrajectory::Adept(cycle))?;
     let rated = sim.params().limits.rated_speed_rad_s;
     let dt = sim.plant_dt_s();
-    // Both validated: Tc ≤ AdeptCycle::MAX_CYCLE_TIME_S, dt ≥ SimConfig::PLANT_STEP_RANGE_S.
+    // Both validated: Tc ≤ AdeptCycle::MAX_CYCLE_TIME_S, dt in SimConfig::PLANT_STEP_RANGE_S.
     let steps = (cycle.cycle_time_s() / dt).round() as usize;
     on_record(sim.last_record());
     let mut metrics = Metrics::default();

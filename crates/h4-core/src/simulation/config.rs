@@ -49,8 +49,9 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
-    /// Plant steps accepted (s): 10 µs to 10 ms (and never longer than ΔT).
-    pub const PLANT_STEP_RANGE_S: core::ops::RangeInclusive<f64> = 1e-5..=1e-2;
+    /// Plant steps accepted (s): 5 µs to 10 ms (and never longer than ΔT). The automatic step
+    /// stays above 9.9 µs for every accepted gain set.
+    pub const PLANT_STEP_RANGE_S: core::ops::RangeInclusive<f64> = 5e-6..=1e-2;
     /// Longest automatic step (s): the paper's four runs agree with a 25 µs reference to within
     /// 0.02 % at this step (BENCHMARKS.md).
     pub const MAX_AUTO_STEP_S: f64 = 1e-3;

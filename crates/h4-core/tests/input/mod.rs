@@ -34,35 +34,18 @@ impl KnownBugs {
 /// values overflow f64); below its inverse Kv amplifies τd past f64.
 const ABSURD: f64 = 1e50;
 
-/// Known bug: validation has no upper bounds, so absurd values pass it. Seen on main: huge
-/// lengths or home coordinates (1e308) give NaN home angles; huge masses, inertias or gravity
-/// with a tiny Kv, or a huge Kp or Kd, give infinite torques or commands in the records. Remove
-/// once validation bounds every field (far below 1e50).
-pub fn known_bug_params(p: &Params) -> Option<&'static str> {
-    fn absurd(v: &serde_json::Value) -> bool {
-        match v {
-            serde_json::Value::Object(m) => m.values().any(absurd),
-            serde_json::Value::Array(items) => items.iter().any(absurd),
-            v => v.as_f64().is_some_and(|x| x.abs() > ABSURD),
-        }
-    }
-    if serde_json::to_value(p).is_ok_and(|v| absurd(&v)) {
-        return Some("a value beyond 1e50 passes validation (no upper bounds)");
-    }
-    known_bug_gains(&p.gains)
+/// Formerly known bug, now fixed: validation had no upper bounds (huge lengths or home
+/// coordinates gave NaN home angles; huge masses, inertias or gravity with a tiny Kv gave
+/// infinite commands). Every field is now bounded, so nothing is skipped; kept so
+/// `H4_CHECK_KNOWN_BUGS` and the tests that name it keep working.
+pub fn known_bug_params(_p: &Params) -> Option<&'static str> {
+    None
 }
 
-/// Known bug: Kp or Kd beyond 1e50 passes validation, and Kp·e + Kd·ė overflows to an
-/// infinite command (seen: Kd = f64::MAX); Kv below 1e-50 passes as "positive" (seen:
-/// 5e-324, and 1e-300 with huge masses) while Kv⁻¹τd overflows. With the torque limit on,
-/// the run goes on with an infinite `command` in its records.
-pub fn known_bug_gains(g: &Gains) -> Option<&'static str> {
-    let kv = g.kv_nm_per_rad_s;
-    if g.kp_per_s > ABSURD || g.kd > ABSURD {
-        return Some("Kp or Kd beyond 1e50 passes validation and overflows the command");
-    }
-    (kv > 0.0 && kv < 1.0 / ABSURD)
-        .then_some("Kv below 1e-50 passes validation and overflows the command")
+/// Formerly known bug, now fixed: Kp, Kd beyond any sane value or Kv near zero passed
+/// validation and overflowed the command. Gains are now checked against their ranges.
+pub fn known_bug_gains(_g: &Gains) -> Option<&'static str> {
+    None
 }
 
 /// Above this, squaring a coordinate overflows (near 1.3e154) and IK's discriminant turns
@@ -71,9 +54,9 @@ const HUGE_M: f64 = 1e150;
 
 /// Known bug: IK of a finite pose whose coordinates square to ∞ answers Ok with NaN angles
 /// (`h4 ik 1e300 0 -0.5 0`) instead of an error.
-pub fn known_bug_pose(pose: &PlatePose) -> Option<&'static str> {
-    (pose.is_finite() && pose.position.abs().max_element() > HUGE_M)
-        .then_some("IK of a huge pose gives NaN angles")
+pub fn known_bug_pose(_pose: &PlatePose) -> Option<&'static str> {
+    // Formerly: IK gave NaN angles for coordinates beyond ~1.3e154; now a typed error.
+    None
 }
 
 /// Every number of a record is finite.
@@ -92,18 +75,14 @@ pub fn record_is_finite(r: &StepRecord) -> bool {
     r.t_s.is_finite() && r.closure_error_m.is_finite() && vecs.iter().all(|v| v.is_finite())
 }
 
-/// What the documentation promises for gains: finite, Kp, Kd ≥ 0, Kv > 0, ΔT in (0, 0.1] s.
-/// Written out here so the test does not trust `Gains::validate` to judge itself.
+/// What the documentation promises for gains: Kp in [0, 10⁴] s⁻¹, Kd in [0, 100], Kv in
+/// [0.1, 1000] N·m/(rad/s), ΔT in [0.1, 20] ms. Written out here so the test does not trust
+/// `Gains::validate` to judge itself.
 pub fn gains_documented_valid(g: &Gains) -> bool {
-    let finite = [g.kp_per_s, g.kd, g.kv_nm_per_rad_s, g.sample_period_s]
-        .iter()
-        .all(|v| v.is_finite());
-    finite
-        && g.kp_per_s >= 0.0
-        && g.kd >= 0.0
-        && g.kv_nm_per_rad_s > 0.0
-        && g.sample_period_s > 0.0
-        && g.sample_period_s <= 0.1
+    (0.0..=1e4).contains(&g.kp_per_s)
+        && (0.0..=100.0).contains(&g.kd)
+        && (0.1..=1000.0).contains(&g.kv_nm_per_rad_s)
+        && (1e-4..=0.02).contains(&g.sample_period_s)
 }
 
 /// Result of a short run: how it ended, for the tests that want to count outcomes.
@@ -157,7 +136,7 @@ pub fn run_short(
     }
     match result {
         Ok(_) => Ok(RunEnd::Completed { steps }),
-        Err(e @ SimError::Diverged { .. }) => {
+        Err(e @ SimError::Halted { .. }) => {
             let reason = e.to_string();
             if reason.contains("NaN") {
                 return Err(format!("the halt reason shows a NaN: {reason}"));
@@ -191,10 +170,7 @@ pub fn accepted_params(
     if !theta.is_finite() {
         return Err(format!("home IK gives non-finite angles {theta:?}"));
     }
-    let config = SimConfig {
-        gains: params.gains,
-        ..SimConfig::default()
-    };
+    let config = SimConfig::default();
     let mut ends = Vec::new();
     ends.push(run_short(
         params,
