@@ -1,7 +1,8 @@
 //! Scenario links: the settings that define a run, encoded in the URL fragment.
 //!
-//! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0`
-//! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in).
+//! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0&rot_deg=0`
+//! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in; `rot_deg`: the plate's turn
+//! during the Adept transfer).
 //! Every key is optional except `v`; a link with an unknown key, a bad number or an
 //! out-of-range value is rejected as a whole, so a half-read scenario never runs.
 
@@ -10,7 +11,8 @@ use h4_core::{ControllerKind, WorkingMode};
 use h4_core::Gains;
 
 use crate::settings::{
-    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, TARGET_BOUNDS,
+    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
+    TARGET_BOUNDS,
 };
 
 /// Version written into links; older or newer links are refused with a notice.
@@ -42,7 +44,7 @@ impl core::fmt::Display for LinkError {
 pub fn encode(s: &Settings) -> String {
     let t = &s.target;
     format!(
-        "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}&wm={}",
+        "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}&wm={}&rot_deg={}",
         s.mode.name(),
         s.controller.name(),
         s.gains.kp_per_s,
@@ -59,6 +61,7 @@ pub fn encode(s: &Settings) -> String {
         t.position.z,
         t.alpha_rad.to_degrees(),
         s.working_mode.index(),
+        s.rotation_deg,
     )
 }
 
@@ -149,6 +152,7 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
             "sat" => s.saturation = flag(key, value)?,
             "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
             "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,
+            "rot_deg" => s.rotation_deg = in_range(key, value, &ROTATION_RANGE_DEG)?,
             "speed" => s.playback_speed = in_range(key, value, &PLAYBACK_SPEED_RANGE)?,
             "loop" => s.looping = flag(key, value)?,
             "x" => s.target.position.x = in_range(key, value, &TARGET_BOUNDS.x_m)?,

@@ -147,13 +147,15 @@ impl Runner {
         }
         let (params, config) = params_and_config(s);
         let trajectory = match s.mode {
-            Mode::Adept => match AdeptCycle::new(s.cycle_time_s) {
-                Ok(cycle) => PlateTrajectory::Adept(cycle),
-                Err(e) => {
-                    self.error = Some(e.into());
-                    return;
+            Mode::Adept => {
+                match AdeptCycle::with_rotation(s.cycle_time_s, s.rotation_deg.to_radians()) {
+                    Ok(cycle) => PlateTrajectory::Adept(cycle),
+                    Err(e) => {
+                        self.error = Some(e.into());
+                        return;
+                    }
                 }
-            },
+            }
             _ => PlateTrajectory::Hold(from.unwrap_or(s.target)),
         };
         match Simulation::new(params, config, trajectory) {

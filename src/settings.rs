@@ -11,6 +11,8 @@ use crate::view3d::OrbitCamera;
 pub const CYCLE_TIME_RANGE_S: core::ops::RangeInclusive<f64> = 0.3..=1.5;
 /// Playback speed, from slow motion to real time.
 pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
+/// Turn of the plate during the Adept transfer (°); the singularity sits at ±90°.
+pub const ROTATION_RANGE_DEG: RangeInclusive<f64> = -80.0..=80.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
 
@@ -111,6 +113,8 @@ pub struct Settings {
     pub saturation: bool,
     pub payload_kg: f64,
     pub cycle_time_s: f64,
+    /// Turn of the plate from S to E in the Adept cycle (°; 0 in the paper).
+    pub rotation_deg: f64,
     /// Simulated seconds per wall-clock second.
     pub playback_speed: f64,
     /// Repeat the Adept cycle; when off, playback pauses at the end of a cycle.
@@ -134,6 +138,7 @@ impl Default for Settings {
             saturation: true,
             payload_kg: 0.0,
             cycle_time_s: 0.84,
+            rotation_deg: 0.0,
             playback_speed: 0.25,
             looping: true,
             target: PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 0.0),
@@ -155,6 +160,7 @@ impl Settings {
             }
         };
         self.cycle_time_s = clamp(self.cycle_time_s, &CYCLE_TIME_RANGE_S, d.cycle_time_s);
+        self.rotation_deg = clamp(self.rotation_deg, &ROTATION_RANGE_DEG, d.rotation_deg);
         self.playback_speed = clamp(self.playback_speed, &PLAYBACK_SPEED_RANGE, d.playback_speed);
         self.payload_kg = clamp(self.payload_kg, &PAYLOAD_RANGE_KG, d.payload_kg);
         self.plot_window_s = clamp(self.plot_window_s, &(0.2..=20.0), d.plot_window_s);

@@ -35,3 +35,25 @@ fn typed_unreachable_target_is_reported() {
     assert!(reason.contains("leg"), "reason names the leg: {reason}");
     h.get_by_label_contains("out of reach");
 }
+
+/// A pose past α = 90° has motor angles, but the robot would have to pass the parallel
+/// singularity to get there: the app refuses it and the robot stays where it was.
+#[test]
+fn a_target_across_the_parallel_singularity_is_refused() {
+    let mut settings = Settings {
+        mode: Mode::Kinematic,
+        ..Settings::default()
+    };
+    settings.target.alpha_rad = 95_f64.to_radians();
+    settings.target.position.z = -0.5;
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(
+        app.target_error(),
+        Some(&h4_sim::TargetError::Assembly(
+            h4_core::AssemblySide::AcrossParallelSingularity
+        ))
+    );
+    h.get_by_label_contains("across the parallel singularity");
+}

@@ -6,7 +6,9 @@ use h4_core::{ControllerKind, Gains};
 use crate::command::Command;
 use crate::presets::Preset;
 use crate::runner::STEP_DURATION_S;
-use crate::settings::{Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE};
+use crate::settings::{
+    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
+};
 
 /// Read-only run state the controls show.
 #[derive(Clone, Copy, Debug)]
@@ -96,6 +98,18 @@ pub fn controls_ui(
                     .fixed_decimals(2),
             );
             if tc.drag_stopped() || (tc.changed() && !tc.dragged()) {
+                out.push(Command::CycleTimeChanged);
+            }
+            let turn = ui
+                .add(
+                    egui::Slider::new(&mut s.rotation_deg, ROTATION_RANGE_DEG)
+                        .text("plate turn (°)")
+                        .fixed_decimals(0),
+                )
+                .on_hover_text(
+                    "The plate turns by this angle α on the way from S to E and back (0 in the paper's cycle)",
+                );
+            if turn.drag_stopped() || (turn.changed() && !turn.dragged()) {
                 out.push(Command::CycleTimeChanged);
             }
         }

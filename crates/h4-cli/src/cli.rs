@@ -81,6 +81,10 @@ pub struct RunArgs {
     /// Cycle time Tc (s; at most 10).
     #[arg(long, default_value_t = 0.84, allow_negative_numbers = true)]
     pub cycle_time: f64,
+    /// Turn of the plate during the transfer (degrees, |turn| < 90; 0 in the paper's cycle): α
+    /// goes from 0 at S to this at E and back.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub rotation_deg: f64,
     /// Clip the driver torque at the motor limit (limits.max_torque_nm: 14 N·m by default).
     #[arg(long, value_enum, default_value = "off")]
     pub saturation: OnOff,

@@ -243,3 +243,18 @@ fn help_states_the_model_limits() {
     assert!(text.contains("roll"), "{text}");
     assert!(text.contains("0.41 kg"), "{text}");
 }
+
+#[test]
+fn run_can_turn_the_plate_during_the_transfer() {
+    let o = h4(&["run", "--rotation-deg", "45", "--summary-json", "-"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert!(
+        (v["rotation_deg"].as_f64().unwrap() - 45.0).abs() < 1e-9,
+        "{v}"
+    );
+    // Turning costs torque: more than the flat cycle's 4.98 N·m.
+    let peak = v["peak_torque_nm"].as_array().unwrap();
+    assert!(peak.iter().any(|t| t.as_f64().unwrap() > 5.5), "{v}");
+    assert_one_line_error(&h4(&["run", "--rotation-deg", "95"]), "rotation_rad");
+}

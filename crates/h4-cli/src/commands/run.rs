@@ -17,6 +17,8 @@ use crate::output::{print_out, Sink};
 pub struct Summary {
     pub controller: &'static str,
     pub cycle_time_s: f64,
+    /// The plate's turn during the transfer (degrees).
+    pub rotation_deg: f64,
     pub saturation: bool,
     /// The plant's integrator, how its step was chosen (`auto` or `fixed` by --dt), and the
     /// step that ran (s).
@@ -59,13 +61,14 @@ impl Summary {
     fn new(
         config: &SimConfig,
         plant_dt_s: f64,
-        cycle_time_s: f64,
+        cycle: &AdeptCycle,
         metrics: Metrics,
         wall_s: f64,
     ) -> Self {
         Self {
             controller: config.controller.name(),
-            cycle_time_s,
+            cycle_time_s: cycle.cycle_time_s(),
+            rotation_deg: cycle.rotation_rad().to_degrees(),
             saturation: config.saturation,
             integrator: config.integrator.name(),
             plant_step: match config.plant_step {
@@ -91,7 +94,7 @@ pub fn simulate(
     let start = std::time::Instant::now();
     let report = run_cycle_recorded(params, config, cycle, record_every)?;
     let wall_s = start.elapsed().as_secs_f64();
-    let summary = Summary::new(&config, plant_dt_s, cycle_time_s, report.metrics, wall_s);
+    let summary = Summary::new(&config, plant_dt_s, &cycle, report.metrics, wall_s);
     Ok((report.records, summary))
 }
 
@@ -103,7 +106,7 @@ fn simulate_streaming(
     args: &RunArgs,
     mut csv: Option<&mut Sink>,
 ) -> anyhow::Result<Summary> {
-    let cycle = AdeptCycle::new(args.cycle_time)?;
+    let cycle = AdeptCycle::with_rotation(args.cycle_time, args.rotation_deg.to_radians())?;
     let plant_dt_s = config.plant_dt_s(&params);
     let every = args.record_every.max(1);
     if let Some(out) = csv.as_deref_mut() {
@@ -122,13 +125,7 @@ fn simulate_streaming(
     if let Some(e) = write_error {
         return Err(e).context("cannot write the CSV");
     }
-    Ok(Summary::new(
-        &config,
-        plant_dt_s,
-        args.cycle_time,
-        metrics,
-        wall_s,
-    ))
+    Ok(Summary::new(&config, plant_dt_s, &cycle, metrics, wall_s))
 }
 
 pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
