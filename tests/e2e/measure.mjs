@@ -6,9 +6,14 @@
 // Prints: .wasm / JS sizes (raw, gzip -9), page load → first frame (several runs), frame
 // intervals while playing the Adept cycle with the plots visible (WebGL2 over SwiftShader at the
 // default and at real-time playback speed, then WebGPU on SwiftShader if the browser offers it),
-// and the achieved simulation speed. The app's own "simulation: N ms per simulated s" figure is
-// only drawn in its status bar, so the script saves crops of it (tests/e2e/screenshots/
-// measure-*-status-*.png) for a person to read. --save-screenshot also writes assets/screenshot.png
+// and the achieved simulation speed, with the app's own CPU time per frame (`frame_cpu_ms` of the
+// H4_UI lines: median of its last 60 frames; logic, UI, plots and scene, not the GPU), medianed
+// over the lines of the sampling window; then the page paused after playing (app frames and
+// requestAnimationFrame calls made by the app over 5 s; the e2e reporter alone asks for a repaint
+// every 0.25 s, so ~4 frames/s means nothing else wakes it), and the page without `?e2e=1` at rest
+// (main-thread busy share). The app's own "simulation: N ms per simulated s" figure is only drawn
+// in its status bar, so the script saves crops of it (tests/e2e/screenshots/measure-*-status-*.png)
+// for a person to read. --save-screenshot also writes assets/screenshot.png
 // (1280×800, WebGL2, playing). Uses the `?e2e=1` H4_UI protocol described in app.spec.mjs.
 //
 // Environment: H4_MEASURE_RUNS (first-frame runs, default 5), H4_MEASURE_SECONDS (frame
@@ -74,6 +79,10 @@ function hookConsole() {
       return orig.apply(this, args);
     };
   }
+  // Counts the requestAnimationFrame calls (the app's, plus this script's own sampler while it runs).
+  window.__h4Raf = 0;
+  const raf = window.requestAnimationFrame.bind(window);
+  window.requestAnimationFrame = (cb) => { window.__h4Raf++; return raf(cb); };
 }
 
 /** Opens the app in a fresh context; collects H4_UI states (with Node receive time), logs, errors. */
@@ -141,8 +150,10 @@ async function playing(browser, base, label, hash = '', screenshotTo = null) {
   const b = s.ui.at(-1);
   const dts = ts.slice(1).map((t, i) => t - ts[i]);
   const wall = (b.t - a.t) / 1000;
+  const cpu = s.ui.slice(uiFrom).map((u) => u.frame_cpu_ms).filter(Number.isFinite);
   const res = {
-    label, backend: s.backend, load: `${loadBefore} → ${load()}`, samples: dts.length,
+    label, backend: s.backend, frameCpuMedian: cpu.length ? median(cpu) : NaN,
+    frameCpuP95: cpu.length ? quantile(cpu, 0.95) : NaN, frameCpuLines: cpu.length, load: `${loadBefore} → ${load()}`, samples: dts.length,
     mean: mean(dts), median: median(dts), p95: quantile(dts, 0.95), max: Math.max(...dts),
     rafFps: 1000 / mean(dts), appFps: (b.frame - a.frame) / wall,
     simSpeed: (b.sim_time_s - a.sim_time_s) / wall, plotPoints: b.plot_points, playing: b.playing,
@@ -170,6 +181,76 @@ function report(r) {
     `p95 ${f1(r.p95)} ms, max ${f1(r.max)} ms → ${f1(r.rafFps)} fps (app frames/s from H4_UI: ${f1(r.appFps)})`);
   console.log(`    simulated s per wall s: ${r.simSpeed.toFixed(3)}; plot points ${r.plotPoints}; playing ${r.playing}; ` +
     `page errors ${r.errors}; load ${r.load}`);
+  console.log(`    app frame CPU (frame_cpu_ms): median ${r.frameCpuMedian.toFixed(2)} ms, p95 ${r.frameCpuP95.toFixed(2)} ms ` +
+    `over ${r.frameCpuLines} H4_UI lines`);
+}
+
+/** Plays the Adept cycle for a while, pauses, then counts what still runs for 5 s. */
+async function paused(browser, base, label, hash = '') {
+  const s = await openApp(browser, base, hash);
+  const st = await s.waitUi((u) => u.frame >= 1 && u.widgets?.play && u.widgets?.pause);
+  await sleep(1000);
+  const box = await s.page.locator('canvas').first().boundingBox();
+  const click = async ([x, y, w, h]) => s.page.mouse.click(box.x + x + w / 2, box.y + y + h / 2);
+  await click(st.widgets.play);
+  await s.waitUi((u) => u.playing && u.plot_points > 0, 30_000);
+  await sleep(3000);
+  await click(st.widgets.pause);
+  const from = s.ui.length;
+  await s.waitUi((u) => s.ui.indexOf(u) >= from && !u.playing, 30_000);
+  await sleep(2000); // let the last repaints settle
+  const loadBefore = load();
+  const cdp = await s.context.newCDPSession(s.page);
+  await cdp.send('Performance.enable');
+  const metric = async () => Object.fromEntries((await cdp.send('Performance.getMetrics')).metrics.map((m) => [m.name, m.value]));
+  const m0 = await metric();
+  const raf0 = await s.page.evaluate(() => window.__h4Raf);
+  const a = s.ui.at(-1);
+  await sleep(5000);
+  const m1 = await metric();
+  const raf1 = await s.page.evaluate(() => window.__h4Raf);
+  const b = s.ui.at(-1);
+  const wall = (m1.Timestamp - m0.Timestamp);
+  const cpu = s.ui.slice(from).map((u) => u.frame_cpu_ms).filter(Number.isFinite);
+  const res = {
+    label, wall, load: `${loadBefore} → ${load()}`, appFrames: b.frame - a.frame, uiWall: (b.t - a.t) / 1000,
+    rafCalls: raf1 - raf0, taskS: m1.TaskDuration - m0.TaskDuration, scriptS: m1.ScriptDuration - m0.ScriptDuration,
+    playing: b.playing, simTime: [a.sim_time_s, b.sim_time_s], frameCpuMedian: cpu.length ? median(cpu) : NaN,
+    errors: s.errors.length,
+  };
+  await s.context.close();
+  return res;
+}
+
+/** The page without `?e2e=1` (no reporter), never played, after it settles: main-thread load over 5 s. */
+async function idleNoReporter(browser, base) {
+  const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  await page.addInitScript(hookConsole);
+  await page.goto(`${base}/`, { waitUntil: 'load', timeout: 120_000 });
+  await sleep(8000);
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable');
+  const metric = async () => Object.fromEntries((await cdp.send('Performance.getMetrics')).metrics.map((m) => [m.name, m.value]));
+  const m0 = await metric();
+  const raf0 = await page.evaluate(() => window.__h4Raf);
+  await sleep(5000);
+  const m1 = await metric();
+  const raf1 = await page.evaluate(() => window.__h4Raf);
+  await context.close();
+  const wall = m1.Timestamp - m0.Timestamp;
+  console.log(`  without ?e2e=1, never played, over ${f1(wall)} s: ${raf1 - raf0} requestAnimationFrame calls ` +
+    `(${f1((raf1 - raf0) / wall)}/s; eframe polls every animation frame and paints only when asked), main-thread busy ` +
+    `${(100 * (m1.TaskDuration - m0.TaskDuration) / wall).toFixed(1)} % (script ${(100 * (m1.ScriptDuration - m0.ScriptDuration) / wall).toFixed(1)} %); load ${load()}`);
+}
+
+function reportPaused(r) {
+  console.log(`  ${r.label}: over ${f1(r.wall)} s paused: ${r.appFrames} app frames in ${f1(r.uiWall)} s between H4_UI lines ` +
+    `(${f1(r.appFrames / r.uiWall)}/s; the e2e reporter alone gives ~4/s), ${r.rafCalls} requestAnimationFrame calls ` +
+    `(${f1(r.rafCalls / r.wall)}/s)`);
+  console.log(`    main-thread busy ${(100 * r.taskS / r.wall).toFixed(1)} % (script ${(100 * r.scriptS / r.wall).toFixed(1)} %); ` +
+    `playing ${r.playing}; sim time ${r.simTime.map((t) => t.toFixed(3)).join(' → ')} s; frame_cpu_ms median ` +
+    `${r.frameCpuMedian.toFixed(2)} ms; page errors ${r.errors}; load ${r.load}`);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -203,6 +284,9 @@ try {
   const shotTo = SAVE_SHOT ? join(REPO, 'assets', 'screenshot.png') : null;
   report(await playing(browser, base, 'WebGL2 speed 0.25 (default)', '', shotTo));
   report(await playing(browser, base, 'WebGL2 speed 1', '#v=1&speed=1'));
+  console.log('paused after playing the Adept cycle, 5 s:');
+  reportPaused(await paused(browser, base, 'WebGL2 paused'));
+  await idleNoReporter(browser, base);
   await browser.close();
 
   browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: WEBGPU });
