@@ -294,7 +294,11 @@ impl H4App {
                 if self.settings.mode.is_dynamic() {
                     ui.separator();
                     let cost_ms = self.runner.cost_per_sim_s * 1e3;
-                    let mut text = format!("simulation: {cost_ms:.1} ms per simulated s");
+                    let mut text = if cost_ms > 0.0 {
+                        format!("simulation: {cost_ms:.1} ms per simulated s")
+                    } else {
+                        "simulation: not run yet".to_owned()
+                    };
                     if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
                         text.push_str(&format!(
                             " · running at {:.0} % of the requested speed",

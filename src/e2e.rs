@@ -84,7 +84,7 @@ impl Reporter {
                 widgets.insert(name.to_owned(), rect_json(r));
             }
         }
-        let json = serde_json::json!({
+        let mut json = serde_json::json!({
             "v": 1,
             "frame": self.frames,
             "ppp": ctx.pixels_per_point(),
@@ -93,9 +93,12 @@ impl Reporter {
             "plot_points": state.plot_points,
             "plate": pose_json(&state.plate),
             "target": pose_json(&state.target),
-            "frame_cpu_ms": state.frame_cpu_ms,
             "widgets": widgets,
         });
+        // Absent until a frame has been timed (a null would read as a broken value).
+        if let (Some(ms), Some(map)) = (state.frame_cpu_ms, json.as_object_mut()) {
+            map.insert("frame_cpu_ms".to_owned(), serde_json::json!(ms));
+        }
         log::info!("H4_UI {json}");
     }
 }

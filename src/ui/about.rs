@@ -8,7 +8,9 @@ pub fn about_model_ui(ctx: &egui::Context, open: &mut bool) {
         .open(open)
         .collapsible(false)
         .resizable(true)
-        .default_width(460.0)
+        .default_width(480.0)
+        .default_height(560.0)
+        .default_pos(ctx.content_rect().center_top() + egui::vec2(-240.0, 48.0))
         .show(ctx, |ui| {
             ui.label(
                 "The robot, its dynamics and its three controllers follow Choi et al., \

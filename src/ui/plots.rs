@@ -90,7 +90,9 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
     let latest = h.latest_t_s().unwrap_or(0.0);
     let from = (latest - view.window_s).max(0.0);
     let to = from + view.window_s;
-    let width = ((ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0).max(120.0);
+    // Four charts side by side always fit the panel (a minimum width would push the fourth
+    // under the next panel on a 1024 px screen).
+    let width = ((ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0).max(40.0);
     // Measured before the row: inside a horizontal layout the available height is one row.
     // Two small text rows (title, legend) sit above each chart; the charts take the rest.
     let row = ui
@@ -102,7 +104,14 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
         for chart in charts {
             ui.vertical(|ui| {
                 ui.set_width(width);
-                ui.label(egui::RichText::new(format!("{} ({})", chart.title, chart.unit)).small());
+                // One line each (truncated, full text on hover): a wrapped title would make the
+                // contents taller than the height computed above, and the panel would grow.
+                ui.add(
+                    egui::Label::new(
+                        egui::RichText::new(format!("{} ({})", chart.title, chart.unit)).small(),
+                    )
+                    .truncate(),
+                );
                 let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
                 let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
                 legend_ui(ui, &chart, &mut hidden);
@@ -125,6 +134,7 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
 /// samples at the right edge). Clicking a name hides or shows its series.
 fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
     ui.horizontal(|ui| {
+        ui.set_max_width(ui.available_width());
         ui.spacing_mut().item_spacing.x = 10.0;
         for ((name, color), off) in c.names.iter().zip(c.colors).zip(hidden.iter_mut()) {
             let color = if *off {

@@ -20,12 +20,15 @@ pub struct TargetView<'a> {
 
 const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
 
-/// Number in a widget, or a dash when not finite (nothing shows NaN).
+/// Number in a widget, or a dash when not finite (nothing shows NaN); never "-0.0".
 fn fmt(v: f64, decimals: usize) -> String {
-    if v.is_finite() {
-        format!("{v:.decimals$}")
-    } else {
-        "—".to_owned()
+    if !v.is_finite() {
+        return "—".to_owned();
+    }
+    let text = format!("{v:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
+        _ => text,
     }
 }
 

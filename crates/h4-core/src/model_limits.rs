@@ -12,11 +12,11 @@ pub struct ModelLimit {
 pub const MODEL_LIMITS: [ModelLimit; 7] = [
     ModelLimit {
         title: "Four coordinates for the plate",
-        explanation: "The traveling plate moves with x, y, z and the rotation α only: its two lateral bars are taken to translate and every pair of rods to form an ideal parallelogram. A real plate on ball joints can also roll about the bar between D1 and D2 when it is on the plane y = 0; this roll mode is not in the model (the symmetric Adept motion does not excite it).",
+        explanation: "The traveling plate moves with x, y, z and the rotation α only: its two side bars are taken to slide without turning and every pair of rods to form an ideal parallelogram. A real plate on ball joints can also roll about its central bar when the plate is centred on the plane y = 0; the model cannot show this roll (the symmetric Adept motion does not excite it).",
     },
     ModelLimit {
         title: "Rods",
-        explanation: "Each pair of rods is one massive rod on the pair's centre line (mass spread evenly, a ring at each end); the spin of a rod about its own axis is left out.",
+        explanation: "Each pair of rods is modelled as one rod with mass on the pair's centre line: the mass spread evenly along it, plus the joint ring's mass at each end. The spin of a rod about its own axis is left out.",
     },
     ModelLimit {
         title: "Central bar mass is calibrated",
@@ -32,11 +32,11 @@ pub const MODEL_LIMITS: [ModelLimit; 7] = [
     },
     ModelLimit {
         title: "Friction",
-        explanation: "Motor friction is off by default. When it is on, a stiff friction law needs a shorter integration step; settings the integrator cannot carry stably are refused with the longest stable step.",
+        explanation: "Motor friction is off by default. Stiff friction (or a stiff servo) needs a shorter integration step: the simulation picks one by itself; a step set by hand that is too long is refused, and the message gives the longest stable one.",
     },
     ModelLimit {
         title: "Singularities",
-        explanation: "At α ≈ ±90° the plate meets the parallel singularity (A loses rank). A pose past it has motor angles (IK answers), but the robot built in its usual assembly mode cannot get there without passing through it, so targets there are refused.",
+        explanation: "At α ≈ ±90° the plate meets the parallel singularity: there the motors can no longer hold the plate in every direction (the matrix A of A·Ẋ = B·θ̇ cannot be inverted). Motor angles exist for a pose past it, but the robot would have to pass through the singularity to get there, so such targets are refused.",
     },
 ];
 
