@@ -51,6 +51,9 @@ impl WorkingMode {
 pub enum IkError {
     #[error("the pose is not a finite number")]
     NonFinite,
+    /// |α| beyond one turn: a pose is given with α in [−360°, 360°].
+    #[error("α = {:.1e}° is beyond one turn (±360°)", .alpha_rad.to_degrees())]
+    AlphaBeyondOneTurn { alpha_rad: f64 },
     /// Eq. (2) has a negative discriminant: the rod cannot span from the arm circle to C_i.
     #[error("leg {leg} cannot reach: the plate is {} {}", fmt_length(*.excess_m), if *.too_far { "too far" } else { "too close" })]
     Unreachable {
@@ -124,6 +127,11 @@ impl Robot {
         if !pose.is_finite() {
             return Err(IkError::NonFinite);
         }
+        if pose.alpha_rad.abs() > std::f64::consts::TAU {
+            return Err(IkError::AlphaBeyondOneTurn {
+                alpha_rad: pose.alpha_rad,
+            });
+        }
         let mut theta = [0.0; 4];
         let limits = &self.params().limits;
         let attachments = self.attachments(pose);
@@ -177,6 +185,17 @@ mod tests {
         for a in theta.to_array() {
             assert!((a.to_degrees() - 36.3).abs() < 0.05, "{}", a.to_degrees());
         }
+    }
+
+    #[test]
+    fn alpha_beyond_one_turn_is_refused() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let pose = PlatePose::new(DVec3::new(0.0, 0.0, -0.5), 1e300);
+        let r = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT);
+        assert!(
+            matches!(r, Err(IkError::AlphaBeyondOneTurn { .. })),
+            "{r:?}"
+        );
     }
 
     #[test]

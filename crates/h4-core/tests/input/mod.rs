@@ -242,6 +242,12 @@ pub fn ik_pose(
             }
             Ok(())
         }
+        Err(IkError::AlphaBeyondOneTurn { alpha_rad }) => {
+            if alpha_rad.abs() <= std::f64::consts::TAU {
+                return Err(format!("α = {alpha_rad} rad called beyond one turn"));
+            }
+            Ok(())
+        }
     }
 }
 
