@@ -27,6 +27,15 @@ pub struct TargetBounds {
     pub alpha_rad: RangeInclusive<f64>,
 }
 
+/// `v` pulled into `range`, or `fallback` when `v` is not finite.
+fn clamp_or(v: f64, range: &RangeInclusive<f64>, fallback: f64) -> f64 {
+    if v.is_finite() {
+        v.clamp(*range.start(), *range.end())
+    } else {
+        fallback
+    }
+}
+
 /// The one target range.
 pub const TARGET_BOUNDS: TargetBounds = TargetBounds {
     x_m: -0.6..=0.6,
@@ -38,13 +47,7 @@ pub const TARGET_BOUNDS: TargetBounds = TargetBounds {
 impl TargetBounds {
     /// The pose pulled into the bounds (a non-finite coordinate takes the fallback's).
     pub fn clamp(&self, pose: PlatePose, fallback: PlatePose) -> PlatePose {
-        let c = |v: f64, r: &RangeInclusive<f64>, f: f64| {
-            if v.is_finite() {
-                v.clamp(*r.start(), *r.end())
-            } else {
-                f
-            }
-        };
+        let c = clamp_or;
         let (p, f) = (pose.position, fallback.position);
         PlatePose::new(
             DVec3::new(
@@ -152,13 +155,7 @@ impl Settings {
     /// Pulls out-of-range or non-finite values back to something usable (old storage, edits).
     pub fn sanitized(mut self) -> Self {
         let d = Self::default();
-        let clamp = |v: f64, r: &core::ops::RangeInclusive<f64>, fallback: f64| {
-            if v.is_finite() {
-                v.clamp(*r.start(), *r.end())
-            } else {
-                fallback
-            }
-        };
+        let clamp = clamp_or;
         self.cycle_time_s = clamp(self.cycle_time_s, &CYCLE_TIME_RANGE_S, d.cycle_time_s);
         self.rotation_deg = clamp(self.rotation_deg, &ROTATION_RANGE_DEG, d.rotation_deg);
         self.playback_speed = clamp(self.playback_speed, &PLAYBACK_SPEED_RANGE, d.playback_speed);

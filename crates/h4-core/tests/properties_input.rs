@@ -398,8 +398,7 @@ fn single_edge_files() -> Vec<(String, String)> {
     files
 }
 
-/// Every number at every edge value, the rest default: each file is refused, or runs finite. The known
-/// bugs (`input::known_bug_params`) are left to the ignored test below.
+/// Every number at every edge value, the rest default: each file is refused, or runs finite.
 #[test]
 fn each_field_at_each_edge_value_is_refused_or_runs_finite() {
     let mut failures = Vec::new();
@@ -420,10 +419,9 @@ fn each_field_at_each_edge_value_is_refused_or_runs_finite() {
     );
 }
 
-/// Gains that break the invariants on main today (found by the properties above): with the
-/// torque limit on, the records carry `command` = ±∞. Kv = 5e-324 passes validation as
-/// "positive" and the dynamic controller's Kv⁻¹τd overflows; Kd = f64::MAX passes (no upper
-/// bound) and Kd·ė overflows.
+/// Regression: gains that broke the invariants before validation bounded them (found by the
+/// properties above): with the torque limit on, the records carried `command` = ±∞ for
+/// Kv = 5e-324 (Kv⁻¹τd overflowed) and Kd = f64::MAX (Kd·ė overflowed).
 #[test]
 fn known_bug_gains_are_refused_or_run_finite() {
     let failures = [
@@ -459,11 +457,9 @@ fn known_bug_gains_are_refused_or_run_finite() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The parameter files that break the invariants on main today (found by the properties
-/// above): validation has no upper bounds, so huge lengths pass it while the home IK
-/// overflows to NaN angles; a huge Kd, or huge masses with a tiny Kv, pass while the command
-/// overflows to ∞ in the records; and a subnormal Kv (5e-324) passes as "positive". Run with `cargo test -- --ignored`; remove the `ignore` (and the entries in
-/// `input::known_bug_params`) once validation refuses them.
+/// Regression: parameter files that broke the invariants before validation had upper bounds
+/// (found by the properties above): huge lengths passed while the home IK overflowed to NaN
+/// angles; huge masses with a tiny Kv passed while the command overflowed to ∞.
 #[test]
 fn known_bug_parameter_files_are_refused_or_run_finite() {
     let files = [
@@ -551,10 +547,8 @@ fn ik_of_non_finite_poses_and_huge_angles_is_typed() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The poses IK answers with NaN angles on main (`h4 ik 1e300 0 -0.5 0` prints NaN): their
-/// squares overflow, IK's discriminant is ∞ − ∞ = NaN, and `NaN < 0` lets it through. Run with
-/// `cargo test -- --ignored`; remove the `ignore` (and `input::known_bug_pose`) once IK
-/// refuses huge input.
+/// Regression: poses IK once answered with NaN angles (`h4 ik 1e300 0 -0.5 0`): their squares
+/// overflow and IK's discriminant is ∞ − ∞ = NaN, which `NaN < 0` let through.
 #[test]
 fn known_bug_ik_of_huge_poses_is_a_typed_error() {
     let robot = Robot::new(Params::default()).unwrap();

@@ -11,8 +11,8 @@ use h4_core::{
 };
 
 /// Whether the checks pass over the known bugs of [`known_bug_params`], [`known_bug_gains`]
-/// and [`known_bug_pose`] (inputs that break an invariant on main today, each awaiting its
-/// fix) or check them like any other input.
+/// and [`known_bug_pose`] or check them like any other input. None is known now (all three
+/// return `None`); the switch stays for the next bug a property finds before its fix lands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KnownBugs {
     Skip,
