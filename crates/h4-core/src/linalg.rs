@@ -21,16 +21,79 @@ pub(crate) fn diag(d: DVec4) -> DMat4 {
 }
 
 /// Ratio |det M| / Π‖row‖: 1 for orthogonal rows, 0 when singular (Hadamard's inequality).
-pub(crate) fn hadamard_ratio(m: &DMat4) -> f64 {
+#[cfg(test)]
+fn hadamard_ratio(m: &DMat4) -> f64 {
     let t = m.transpose();
-    let norms_sq = t.x_axis.length_squared()
-        * t.y_axis.length_squared()
-        * t.z_axis.length_squared()
-        * t.w_axis.length_squared();
+    ratio_of_rows(&[t.x_axis, t.y_axis, t.z_axis, t.w_axis], m.determinant())
+}
+
+/// |det| / Π‖row_i‖ for a matrix given by its rows and its determinant.
+fn ratio_of_rows(rows: &[DVec4; 4], det: f64) -> f64 {
+    let norms_sq = rows.iter().map(|r| r.length_squared()).product::<f64>();
     if norms_sq > 0.0 {
-        m.determinant().abs() / norms_sq.sqrt()
+        det.abs() / norms_sq.sqrt()
     } else {
         0.0
+    }
+}
+
+/// A matrix given by its rows, inverted by cofactors in one pass with its determinant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RowInverse {
+    /// M⁻¹ (not finite when M is singular).
+    pub inverse: DMat4,
+    pub determinant: f64,
+    /// [`hadamard_ratio`] of M.
+    pub hadamard_ratio: f64,
+}
+
+/// Inverts M = rows (Laplace expansion by 2×2 minors), sharing the minors with det M.
+pub(crate) fn invert_rows(rows: &[DVec4; 4]) -> RowInverse {
+    let [r0, r1, r2, r3] = *rows;
+    // 2×2 minors of the top two rows (s) and of the bottom two (c).
+    let s0 = r0.x * r1.y - r1.x * r0.y;
+    let s1 = r0.x * r1.z - r1.x * r0.z;
+    let s2 = r0.x * r1.w - r1.x * r0.w;
+    let s3 = r0.y * r1.z - r1.y * r0.z;
+    let s4 = r0.y * r1.w - r1.y * r0.w;
+    let s5 = r0.z * r1.w - r1.z * r0.w;
+    let c5 = r2.z * r3.w - r3.z * r2.w;
+    let c4 = r2.y * r3.w - r3.y * r2.w;
+    let c3 = r2.y * r3.z - r3.y * r2.z;
+    let c2 = r2.x * r3.w - r3.x * r2.w;
+    let c1 = r2.x * r3.z - r3.x * r2.z;
+    let c0 = r2.x * r3.y - r3.x * r2.y;
+    let det = s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
+    let k = 1.0 / det;
+    // Rows of M⁻¹.
+    let i0 = DVec4::new(
+        r1.y * c5 - r1.z * c4 + r1.w * c3,
+        -r0.y * c5 + r0.z * c4 - r0.w * c3,
+        r3.y * s5 - r3.z * s4 + r3.w * s3,
+        -r2.y * s5 + r2.z * s4 - r2.w * s3,
+    );
+    let i1 = DVec4::new(
+        -r1.x * c5 + r1.z * c2 - r1.w * c1,
+        r0.x * c5 - r0.z * c2 + r0.w * c1,
+        -r3.x * s5 + r3.z * s2 - r3.w * s1,
+        r2.x * s5 - r2.z * s2 + r2.w * s1,
+    );
+    let i2 = DVec4::new(
+        r1.x * c4 - r1.y * c2 + r1.w * c0,
+        -r0.x * c4 + r0.y * c2 - r0.w * c0,
+        r3.x * s4 - r3.y * s2 + r3.w * s0,
+        -r2.x * s4 + r2.y * s2 - r2.w * s0,
+    );
+    let i3 = DVec4::new(
+        -r1.x * c3 + r1.y * c1 - r1.z * c0,
+        r0.x * c3 - r0.y * c1 + r0.z * c0,
+        -r3.x * s3 + r3.y * s1 - r3.z * s0,
+        r2.x * s3 - r2.y * s1 + r2.z * s0,
+    );
+    RowInverse {
+        inverse: from_rows([i0 * k, i1 * k, i2 * k, i3 * k]),
+        determinant: det,
+        hadamard_ratio: ratio_of_rows(rows, det),
     }
 }
 
@@ -157,5 +220,33 @@ mod tests {
         let x = solve_spd(&m, b).unwrap();
         assert!((m * x - b).length() < 1e-14);
         assert!(solve_spd(&(-m), b).is_none());
+    }
+
+    /// The cofactor inverse agrees with glam's on matrices with mixed scales, like A.
+    #[test]
+    fn row_inverse_matches_glam() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let rows: [DVec4; 4] =
+                std::array::from_fn(|_| DVec4::new(next(), next(), next(), 0.1 * next()));
+            let m = from_rows(rows);
+            let got = invert_rows(&rows);
+            let want = m.inverse();
+            assert!((got.determinant - m.determinant()).abs() < 1e-14);
+            assert!((got.hadamard_ratio - hadamard_ratio(&m)).abs() < 1e-12);
+            let scale = want
+                .to_cols_array()
+                .iter()
+                .fold(1.0_f64, |a, v| a.max(v.abs()));
+            for (g, w) in got.inverse.to_cols_array().iter().zip(want.to_cols_array()) {
+                assert!((g - w).abs() < 1e-11 * scale, "{g} vs {w}");
+            }
+        }
     }
 }

@@ -229,8 +229,10 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
     let err = sim
         .advance(6.0, |r| assert!(r.theta.is_finite()))
         .unwrap_err();
-    // Near the singularity either the halt check catches it or the plate can no longer be
-    // closed within a step; both are the loop's instability, with the plate turned far.
+    // The drift is chaotic: rounding-level changes of the integrator decide whether a joint
+    // error passes the runaway threshold first, the halt check catches the singularity, or the
+    // plate can no longer be closed within a step. Each is the loop's instability; near the
+    // singularity the plate has turned far.
     let alpha = sim.last_record().pose.alpha_rad;
     match err {
         SimError::Halted {
@@ -242,6 +244,10 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
             assert!(reason.is_instability());
             assert!(alpha < -1.0, "α = {alpha} rad");
         }
+        SimError::Halted {
+            reason: reason @ HaltReason::JointRunaway { .. },
+            ..
+        } => assert!(reason.is_instability()),
         other => panic!("unexpected {other:?}"),
     }
 }

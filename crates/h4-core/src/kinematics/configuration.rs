@@ -48,73 +48,137 @@ pub struct Configuration {
     pub a: DMat4,
     /// Diagonal of B: B_ii = s_iᵀ ∂B_i/∂θ_i.
     pub b: DVec4,
-    a_inverse: Option<DMat4>,
+    /// A⁻¹; meaningful only when `parallel_ratio` is above [`PARALLEL_SINGULAR_RATIO`].
+    a_inverse: DMat4,
+    parallel_ratio: f64,
     arm_length_m: f64,
     rod_length_m: f64,
+}
+
+/// The arm side of a configuration, which depends on θ alone (eq. 1's B_i).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ArmPoints {
+    pub theta: DVec4,
+    /// B_i.
+    pub elbows: [DVec3; 4],
+    /// ∂B_i/∂θ_i.
+    pub tangents: [DVec3; 4],
+    /// B_i − A_i.
+    pub arms: [DVec3; 4],
+}
+
+/// Largest change of a motor angle (rad) for which [`ArmPoints::turned`] applies; its series
+/// for sin and cos are then exact to about 1e-20.
+const TURN_SERIES_MAX_RAD: f64 = 0.05;
+
+impl ArmPoints {
+    /// The arm points of a configuration.
+    pub fn of(configuration: &Configuration) -> Self {
+        Self {
+            theta: configuration.theta,
+            elbows: configuration.elbows,
+            tangents: configuration.elbow_tangents,
+            arms: configuration.arms,
+        }
+    }
+
+    /// The arm points at θ, turned from these by δ = θ − θ_here: the arm rotates about its
+    /// motor axis, so (B − A)(θ + δ) = cos δ·(B − A) + sin δ·∂B/∂θ and ∂B/∂θ turns likewise.
+    /// None when some |δ| exceeds [`TURN_SERIES_MAX_RAD`].
+    pub fn turned(&self, robot: &Robot, theta: DVec4) -> Option<Self> {
+        let delta = theta - self.theta;
+        if delta.abs().max_element() > TURN_SERIES_MAX_RAD {
+            return None;
+        }
+        let legs = robot.legs();
+        let mut out = *self;
+        out.theta = theta;
+        for i in 0..4 {
+            let (s, c) = small_sin_cos(delta[i]);
+            let (arm, tangent) = (self.arms[i], self.tangents[i]);
+            out.arms[i] = c * arm + s * tangent;
+            out.tangents[i] = c * tangent - s * arm;
+            out.elbows[i] = legs[i].motor_in_base + out.arms[i];
+        }
+        Some(out)
+    }
+}
+
+/// sin δ and cos δ by their Taylor series to δ⁹ and δ⁸ (|δ| ≤ 0.05: truncation below 3e-20).
+fn small_sin_cos(d: f64) -> (f64, f64) {
+    let d2 = d * d;
+    let s = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+    let c = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    (s, c)
 }
 
 impl Robot {
     /// Evaluates positions, A and B at (θ, X). X need not satisfy the closure exactly.
     pub fn configuration(&self, theta: DVec4, pose: &PlatePose) -> Configuration {
-        self.configuration_with_trig(theta, &joint_trig(theta), pose)
+        self.configuration_from_arms(
+            &self.arm_points(theta),
+            pose,
+            self.joint_offsets(pose.alpha_rad),
+        )
     }
 
-    /// [`Robot::configuration`] with (sin θ_i, cos θ_i) already at hand.
-    pub(crate) fn configuration_with_trig(
+    /// Elbows, arm vectors and their θ-derivatives: B_i = A_i + L(cos θ_i x_ai − sin θ_i z_b).
+    pub(crate) fn arm_points(&self, theta: DVec4) -> ArmPoints {
+        let legs = self.legs();
+        let mut points = ArmPoints {
+            theta,
+            elbows: [DVec3::ZERO; 4],
+            tangents: [DVec3::ZERO; 4],
+            arms: [DVec3::ZERO; 4],
+        };
+        for i in 0..4 {
+            let arm = self.arm_vector(i, theta[i]);
+            points.arms[i] = arm;
+            points.elbows[i] = legs[i].motor_in_base + arm;
+            points.tangents[i] = legs[i].motor_axis.cross(arm);
+        }
+        points
+    }
+
+    /// The configuration at `pose` from arm points already at hand and the joint offsets
+    /// r_k(α) of `pose`.
+    pub(crate) fn configuration_from_arms(
         &self,
-        theta: DVec4,
-        trig: &[(f64, f64); 4],
+        arms: &ArmPoints,
         pose: &PlatePose,
+        joint_offsets: [DVec3; 2],
     ) -> Configuration {
         let g = &self.params().geometry;
-        let joint_offsets = self.joint_offsets(pose.alpha_rad);
         let legs = self.legs();
-        let mut elbows = [DVec3::ZERO; 4];
-        let mut tangents = [DVec3::ZERO; 4];
-        let mut arms = [DVec3::ZERO; 4];
         let mut rods = [DVec3::ZERO; 4];
         let mut rows = [DVec4::ZERO; 4];
-        let mut b = [0.0; 4];
+        let mut b = DVec4::ZERO;
         for i in 0..4 {
-            let leg = &legs[i];
-            let (s, c) = trig[i];
-            let arm = g.arm_length_m * (c * leg.radial_axis - DVec3::new(0.0, 0.0, s));
-            let elbow = leg.motor_in_base + arm;
-            let tangent = leg.motor_axis.cross(arm);
-            let r = joint_offsets[leg.joint];
-            let attachment = pose.position + r + leg.attachment_from_joint;
-            let rod = attachment - elbow;
+            let r = joint_offsets[legs[i].joint];
+            let rod = pose.position + r + legs[i].attachment_from_joint - arms.elbows[i];
             // s·(z × r) = s_y r_x − s_x r_y.
             rows[i] = rod.extend(rod.y * r.x - rod.x * r.y);
-            b[i] = rod.dot(tangent);
-            elbows[i] = elbow;
-            tangents[i] = tangent;
-            arms[i] = arm;
+            b[i] = rod.dot(arms.tangents[i]);
             rods[i] = rod;
         }
-        let a = linalg::from_rows(rows);
-        let a_inverse = (linalg::hadamard_ratio(&a) > PARALLEL_SINGULAR_RATIO).then(|| a.inverse());
+        let inverse = linalg::invert_rows(&rows);
         Configuration {
-            theta,
+            theta: arms.theta,
             pose: *pose,
-            elbows,
-            elbow_tangents: tangents,
-            arms,
+            elbows: arms.elbows,
+            elbow_tangents: arms.tangents,
+            arms: arms.arms,
             rods,
             joint_offsets,
             leg_joint: legs.map(|l| l.joint),
-            a,
-            b: DVec4::from_array(b),
-            a_inverse,
+            a: linalg::from_rows(rows),
+            b,
+            a_inverse: inverse.inverse,
+            parallel_ratio: inverse.hadamard_ratio,
             arm_length_m: g.arm_length_m,
             rod_length_m: g.rod_length_m,
         }
     }
-}
-
-/// (sin θ_i, cos θ_i) per motor.
-pub(crate) fn joint_trig(theta: DVec4) -> [(f64, f64); 4] {
-    theta.to_array().map(f64::sin_cos)
 }
 
 impl Configuration {
@@ -125,9 +189,13 @@ impl Configuration {
 
     /// A⁻¹, or the parallel singularity.
     pub fn a_inverse(&self) -> Result<&DMat4, SingularityError> {
-        self.a_inverse.as_ref().ok_or(SingularityError::Parallel {
-            ratio: linalg::hadamard_ratio(&self.a),
-        })
+        if self.parallel_ratio > PARALLEL_SINGULAR_RATIO {
+            Ok(&self.a_inverse)
+        } else {
+            Err(SingularityError::Parallel {
+                ratio: self.parallel_ratio,
+            })
+        }
     }
 
     /// Checks B for a serial singularity.
@@ -142,13 +210,13 @@ impl Configuration {
     /// |det A| / Π‖row_i(A)‖: 1 for orthogonal rows, 0 at the parallel singularity (0.08 at
     /// home).
     pub fn parallel_ratio(&self) -> f64 {
-        linalg::hadamard_ratio(&self.a)
+        self.parallel_ratio
     }
 
     /// Refuses configurations too close to a singularity to be a sensible target: the motor
     /// speeds and torques needed there grow without bound.
     pub fn check_well_conditioned(&self) -> Result<(), SingularityError> {
-        let ratio = linalg::hadamard_ratio(&self.a);
+        let ratio = self.parallel_ratio;
         if ratio < NEAR_PARALLEL_RATIO {
             return Err(SingularityError::Parallel { ratio });
         }
@@ -161,7 +229,13 @@ impl Configuration {
 
     /// J = A⁻¹B, so Ẋ = J·θ̇.
     pub fn jacobian(&self) -> Result<DMat4, SingularityError> {
-        Ok(*self.a_inverse()? * linalg::diag(self.b))
+        let a_inv = self.a_inverse()?;
+        Ok(DMat4::from_cols(
+            a_inv.x_axis * self.b.x,
+            a_inv.y_axis * self.b.y,
+            a_inv.z_axis * self.b.z,
+            a_inv.w_axis * self.b.w,
+        ))
     }
 
     /// Ẋ = A⁻¹B·θ̇.
@@ -247,6 +321,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Arms turned by the series agree with arms evaluated from sin θ and cos θ.
+    #[test]
+    fn turned_arms_match_evaluated_arms() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let here = robot.arm_points(DVec4::new(0.6, 0.2, -0.3, 1.1));
+        for delta in [
+            DVec4::new(0.049, -0.049, 0.01, -1e-9),
+            DVec4::new(0.0, 1e-4, -0.02, 0.03),
+        ] {
+            let theta = here.theta + delta;
+            let turned = here.turned(&robot, theta).unwrap();
+            let exact = robot.arm_points(theta);
+            for i in 0..4 {
+                assert!((turned.arms[i] - exact.arms[i]).length() < 1e-15, "{delta}");
+                assert!((turned.tangents[i] - exact.tangents[i]).length() < 1e-15);
+                assert!((turned.elbows[i] - exact.elbows[i]).length() < 1e-15);
+            }
+        }
+        assert!(here.turned(&robot, here.theta + DVec4::X * 0.06).is_none());
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use glam::DVec4;
 
-use super::configuration::joint_trig;
+use super::configuration::ArmPoints;
 use super::{Configuration, Robot, WorkingMode};
 use crate::pose::PlatePose;
 
@@ -68,10 +68,13 @@ impl Robot {
             return Err(FkError::NonFinite);
         }
         let m = self.params().geometry.rod_length_m;
+        let arms = self.arm_points(theta);
         let mut x = guess.to_vec4();
         let mut residual = f64::INFINITY;
         for iteration in 0..=settings.max_iterations {
-            let cfg = self.configuration(theta, &PlatePose::from_vec4(x));
+            let pose = PlatePose::from_vec4(x);
+            let cfg =
+                self.configuration_from_arms(&arms, &pose, self.joint_offsets(pose.alpha_rad));
             let f = DVec4::from_array(cfg.rods.map(|s| s.length_squared() - m * m));
             // ||s| − M| = |f| / (|s| + M) ≈ |f| / 2M.
             residual = (f.abs() / (2.0 * m)).max_element();
@@ -113,32 +116,72 @@ impl Robot {
         if !theta.is_finite() || !guess.is_finite() {
             return Err(FkError::NonFinite);
         }
+        self.chord_solve(&self.arm_points(theta), guess, nearby, settings)
+    }
+
+    /// [`Robot::forward_configuration_near`] for an integration stage: the arms are turned from
+    /// `nearby`'s by the small change of θ instead of evaluating sin θ and cos θ again
+    /// ([`ArmPoints::turned`]), when that change is small.
+    pub(crate) fn forward_configuration_stage(
+        &self,
+        theta: DVec4,
+        guess: &PlatePose,
+        nearby: &Configuration,
+        settings: &FkSettings,
+    ) -> Result<Configuration, FkError> {
+        if !theta.is_finite() || !guess.is_finite() {
+            return Err(FkError::NonFinite);
+        }
+        let arms = ArmPoints::of(nearby)
+            .turned(self, theta)
+            .unwrap_or_else(|| self.arm_points(theta));
+        self.chord_solve(&arms, guess, nearby, settings)
+    }
+
+    /// Chord iterations from `guess` with `nearby`'s A⁻¹, then full Newton if they fall short.
+    fn chord_solve(
+        &self,
+        arms: &ArmPoints,
+        guess: &PlatePose,
+        nearby: &Configuration,
+        settings: &FkSettings,
+    ) -> Result<Configuration, FkError> {
         let Ok(a_inv) = nearby.a_inverse() else {
-            return self.forward_configuration(theta, guess, settings);
+            return self.forward_configuration(arms.theta, guess, settings);
         };
-        let m = self.params().geometry.rod_length_m;
-        let trig = joint_trig(theta);
-        let elbows = self.elbows_with_trig(&trig);
-        // Chord iterations: positions only, A⁻¹ frozen; each shrinks the error by about the
-        // relative change of A since `nearby` (~1e-4 within a plant step).
+        // Positions only, A⁻¹ frozen; each iteration shrinks the error by about the relative
+        // change of A since `nearby` (~1e-4 within a plant step).
         let mut x = *guess;
-        for _ in 0..CHORD_ITERATIONS {
-            let attachments = self.attachments(&x);
-            let f = DVec4::from_array(std::array::from_fn(|i| {
-                (attachments[i] - elbows[i]).length_squared() - m * m
-            }));
-            if (f.abs() / (2.0 * m)).max_element() < 0.01 * settings.tolerance_m {
+        for iteration in 0..=CHORD_ITERATIONS {
+            let offsets = self.joint_offsets(x.alpha_rad);
+            let f = self.closure_function(arms, &x, &offsets);
+            let residual = (f.abs() / (2.0 * self.params().geometry.rod_length_m)).max_element();
+            let last = iteration == CHORD_ITERATIONS;
+            if residual < 0.01 * settings.tolerance_m || (last && residual < settings.tolerance_m) {
+                return Ok(self.configuration_from_arms(arms, &x, offsets));
+            }
+            if last || !residual.is_finite() {
                 break;
             }
             x = PlatePose::from_vec4(x.to_vec4() - (*a_inv * f) * 0.5);
         }
-        let cfg = self.configuration_with_trig(theta, &trig, &x);
-        let residual = cfg.closure_errors_m().abs().max_element();
-        if residual < settings.tolerance_m {
-            Ok(cfg)
-        } else {
-            self.forward_configuration(theta, &x, settings)
-        }
+        self.forward_configuration(arms.theta, &x, settings)
+    }
+
+    /// f_i = |C_i(X) − B_i(θ)|² − M², the closure of eq. (1) squared.
+    fn closure_function(
+        &self,
+        arms: &ArmPoints,
+        pose: &PlatePose,
+        joint_offsets: &[glam::DVec3; 2],
+    ) -> DVec4 {
+        let m = self.params().geometry.rod_length_m;
+        let legs = self.legs();
+        DVec4::from_array(std::array::from_fn(|i| {
+            let attachment =
+                pose.position + joint_offsets[legs[i].joint] + legs[i].attachment_from_joint;
+            (attachment - arms.elbows[i]).length_squared() - m * m
+        }))
     }
 
     /// Forward kinematics without a guess: follows θ from the home configuration in small

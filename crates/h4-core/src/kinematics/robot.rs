@@ -106,22 +106,18 @@ impl Robot {
 
     /// Elbow B_i in Σb: A_i + L cos θ x_ai − L sin θ z_b (paper, §3.2).
     pub fn elbow(&self, leg: usize, theta_rad: f64) -> DVec3 {
-        self.elbow_from_trig(leg, theta_rad.sin_cos())
+        self.legs[leg].motor_in_base + self.arm_vector(leg, theta_rad)
     }
 
-    fn elbow_from_trig(&self, leg: usize, (s, c): (f64, f64)) -> DVec3 {
-        let l = self.params.geometry.arm_length_m;
-        let leg = &self.legs[leg];
-        leg.motor_in_base + l * c * leg.radial_axis - DVec3::new(0.0, 0.0, l * s)
+    /// B_i − A_i = L(cos θ x_ai − sin θ z_b).
+    pub(crate) fn arm_vector(&self, leg: usize, theta_rad: f64) -> DVec3 {
+        let (s, c) = theta_rad.sin_cos();
+        self.params.geometry.arm_length_m
+            * (c * self.legs[leg].radial_axis - DVec3::new(0.0, 0.0, s))
     }
 
     pub fn elbows(&self, theta: DVec4) -> [DVec3; 4] {
         std::array::from_fn(|i| self.elbow(i, theta[i]))
-    }
-
-    /// Elbows from (sin θ_i, cos θ_i).
-    pub(crate) fn elbows_with_trig(&self, trig: &[(f64, f64); 4]) -> [DVec3; 4] {
-        std::array::from_fn(|i| self.elbow_from_trig(i, trig[i]))
     }
 
     /// All points for drawing.

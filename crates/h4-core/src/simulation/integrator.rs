@@ -48,7 +48,8 @@ pub enum StepFailure {
     Plant(#[from] PlantError),
 }
 
-fn solve_fk(
+/// The closed configuration at an RK4 stage.
+fn solve_stage(
     robot: &Robot,
     theta: DVec4,
     guess: &PlatePose,
@@ -56,7 +57,7 @@ fn solve_fk(
     fk: &FkSettings,
 ) -> Result<Configuration, StepFailure> {
     robot
-        .forward_configuration_near(theta, guess, nearby, fk)
+        .forward_configuration_stage(theta, guess, nearby, fk)
         .map_err(StepFailure::ForwardKinematics)
 }
 
@@ -89,7 +90,7 @@ pub fn integrate_step(
     let start = robot
         .forward_configuration(state.theta, &state.pose, &FkSettings::default())
         .map_err(StepFailure::ForwardKinematics)?;
-    integrate_from(robot, plant, state, start, dt_s, integrator, torque).map(|(s, _)| s)
+    integrate_from(robot, plant, state, &start, dt_s, integrator, torque).map(|(s, _)| s)
 }
 
 /// [`integrate_step`] from an already closed configuration of `state`; also returns the closed
@@ -98,7 +99,7 @@ pub(crate) fn integrate_from(
     robot: &Robot,
     plant: &Plant,
     state: &PlantState,
-    start: Configuration,
+    start: &Configuration,
     dt_s: f64,
     integrator: Integrator,
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
@@ -107,7 +108,8 @@ pub(crate) fn integrate_from(
     let predict =
         |pose: &PlatePose, twist: DVec4, h: f64| PlatePose::from_vec4(pose.to_vec4() + twist * h);
     let (q0, w0) = (state.theta, state.theta_dot);
-    let (a1, p1, x1) = acceleration(plant, &start, w0, &mut torque)?;
+    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
+    let c4;
     let (theta, theta_dot, guess, nearby) = match integrator {
         Integrator::SemiImplicitEuler => {
             let w = w0 + a1 * dt_s;
@@ -115,22 +117,25 @@ pub(crate) fn integrate_from(
         }
         Integrator::Rk4 => {
             let h2 = 0.5 * dt_s;
-            let c2 = solve_fk(robot, q0 + w0 * h2, &predict(&p1, x1, h2), &start, &fk)?;
+            let c2 = solve_stage(robot, q0 + w0 * h2, &predict(&p1, x1, h2), start, &fk)?;
             let (a2, p2, x2) = acceleration(plant, &c2, w0 + a1 * h2, &mut torque)?;
             let w2 = w0 + a1 * h2;
-            let c3 = solve_fk(robot, q0 + w2 * h2, &p2, &c2, &fk)?;
+            let c3 = solve_stage(robot, q0 + w2 * h2, &p2, &c2, &fk)?;
             let (a3, p3, _) = acceleration(plant, &c3, w0 + a2 * h2, &mut torque)?;
             let w3 = w0 + a2 * h2;
-            let c4 = solve_fk(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &c3, &fk)?;
+            c4 = solve_stage(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &c3, &fk)?;
             let (a4, p4, _) = acceleration(plant, &c4, w0 + a3 * dt_s, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
             let theta = q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0);
             let theta_dot = w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0);
             // The 4th stage sits at nearly the step's end: the best guess for the final solve.
-            (theta, theta_dot, p4, c4)
+            (theta, theta_dot, p4, &c4)
         }
     };
-    let end = solve_fk(robot, theta, &guess, &nearby, &fk)?;
+    // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
+    let end = robot
+        .forward_configuration_near(theta, &guess, nearby, &fk)
+        .map_err(StepFailure::ForwardKinematics)?;
     let next = PlantState {
         theta,
         theta_dot,

@@ -50,6 +50,8 @@ pub struct Simulation {
     torque_d: DVec4,
     /// θd between the last controller sample and the next.
     reference_segment: Option<JointInterpolant>,
+    /// The reference computed for the next sample instant (s), reused when it comes.
+    next_reference: Option<(f64, JointReference)>,
     last: StepRecord,
     halted: Option<SimError>,
 }
@@ -89,6 +91,7 @@ impl Simulation {
             command: DVec4::ZERO,
             torque_d: DVec4::ZERO,
             reference_segment: None,
+            next_reference: None,
             last: rest_record(&state),
             halted: None,
         };
@@ -154,6 +157,7 @@ impl Simulation {
         self.trajectory = trajectory;
         self.trajectory_start_s = self.time_s;
         self.reference_segment = None;
+        self.next_reference = None;
         Ok(())
     }
 
@@ -184,6 +188,7 @@ impl Simulation {
         }
         self.config = config;
         self.plant_dt_s = plant_dt_s;
+        self.next_reference = None;
         Ok(())
     }
 
@@ -201,6 +206,7 @@ impl Simulation {
         self.model = SimplifiedModel::new(robot.params());
         self.robot = robot;
         self.plant_dt_s = plant_dt_s;
+        self.next_reference = None;
         Ok(())
     }
 
@@ -217,9 +223,15 @@ impl Simulation {
     /// Samples the controller at the current time and holds its command.
     fn sample_controller(&mut self) -> Result<(), SimError> {
         let gains = self.config.gains;
-        let now = self.reference_at(self.time_s)?;
+        // The previous sample computed this instant's reference; the clock may differ from
+        // that instant by rounding only (well under half a step).
+        let now = match self.next_reference.take() {
+            Some((t_s, r)) if (t_s - self.time_s).abs() < 0.5 * self.plant_dt_s => r,
+            _ => self.reference_at(self.time_s)?,
+        };
         let next_s = self.time_s + gains.sample_period_s;
         let next = self.reference_at(next_s)?;
+        self.next_reference = Some((next_s, next));
         self.reference_segment = Some(JointInterpolant::new(
             (self.time_s, now.theta, now.theta_dot),
             (next_s, next.theta, next.theta_dot),
@@ -305,7 +317,7 @@ impl Simulation {
             &self.robot,
             &self.plant,
             &self.state,
-            self.configuration,
+            &self.configuration,
             dt,
             self.config.integrator,
             |_, theta_dot| {
@@ -383,6 +395,7 @@ fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Op
     }
     let limits = &params.limits;
     let error = r.joint_error();
+    let serial_margins = configuration.serial_margins();
     (0..4).find_map(|i| {
         let speed = r.theta_dot[i].abs();
         let angle = r.theta[i];
@@ -397,7 +410,7 @@ fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Op
                 speed_rad_s: speed,
                 factor: RUNAWAY_SPEED_FACTOR,
             })
-        } else if configuration.serial_margins()[i] < HALT_SERIAL_MARGIN {
+        } else if serial_margins[i] < HALT_SERIAL_MARGIN {
             Some(HaltReason::SerialSingularity { leg: i + 1 })
         } else if angle < limits.arm_min_rad - STOP_OVERTRAVEL_RAD
             || angle > limits.arm_max_rad + STOP_OVERTRAVEL_RAD
@@ -449,7 +462,7 @@ fn check_reachable(
             duration * k as f64 / n as f64
         };
         robot
-            .joint_reference(&trajectory.sample(t_s), mode)
+            .trackable_configuration(&trajectory.sample(t_s).pose, mode)
             .map_err(|source| SimError::Unreachable { t_s, source })?;
     }
     Ok(())

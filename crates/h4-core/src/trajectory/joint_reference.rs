@@ -4,6 +4,7 @@ use glam::DVec4;
 
 use super::CartesianSample;
 use crate::kinematics::{Configuration, IkError, Robot, SingularityError, WorkingMode};
+use crate::pose::PlatePose;
 
 /// Desired motor motion at one instant, with the plate motion it came from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,9 +32,8 @@ impl Robot {
         plate: &CartesianSample,
         mode: WorkingMode,
     ) -> Result<JointReference, ReferenceError> {
-        let theta = self.inverse_kinematics(&plate.pose, mode)?;
-        let configuration = self.configuration(theta, &plate.pose);
-        configuration.check_well_conditioned()?;
+        let configuration = self.trackable_configuration(&plate.pose, mode)?;
+        let theta = configuration.theta;
         let theta_dot = configuration.joint_rates(plate.velocity)?;
         let theta_ddot =
             configuration.joint_accelerations(theta_dot, plate.velocity, plate.acceleration)?;
@@ -44,5 +44,19 @@ impl Robot {
             plate: *plate,
             configuration,
         })
+    }
+
+    /// The configuration at a desired pose if it can be tracked: IK exists in `mode` and the
+    /// configuration keeps clear of both singularities (the checks of [`Robot::joint_reference`]
+    /// without the rates).
+    pub fn trackable_configuration(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<Configuration, ReferenceError> {
+        let theta = self.inverse_kinematics(pose, mode)?;
+        let configuration = self.configuration(theta, pose);
+        configuration.check_well_conditioned()?;
+        Ok(configuration)
     }
 }
