@@ -97,7 +97,7 @@ pub(crate) fn invert_rows(rows: &[DVec4; 4]) -> RowInverse {
     }
 }
 
-/// Eigenvalues of a symmetric 4×4 matrix by cyclic Jacobi rotations, ascending.
+/// Eigenvalues of a symmetric 4×4 matrix, ascending.
 pub(crate) fn symmetric_eigenvalues(m: &DMat4) -> [f64; 4] {
     let mut a = [[0.0; 4]; 4];
     for (r, row) in a.iter_mut().enumerate() {
@@ -105,17 +105,28 @@ pub(crate) fn symmetric_eigenvalues(m: &DMat4) -> [f64; 4] {
             *v = at(m, r, c);
         }
     }
+    symmetric_eigen(a).0
+}
+
+/// Eigenvalues (ascending) and unit eigenvectors (`vectors[k]` belongs to `values[k]`) of a
+/// symmetric N×N matrix, by cyclic Jacobi rotations.
+pub(crate) fn symmetric_eigen<const N: usize>(mut a: [[f64; N]; N]) -> ([f64; N], [[f64; N]; N]) {
+    // v accumulates the rotations: its columns are the eigenvectors.
+    let mut v = [[0.0; N]; N];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
     for _sweep in 0..50 {
-        let off: f64 = (0..4)
-            .flat_map(|r| (0..4).filter(move |&c| c != r).map(move |c| (r, c)))
+        let off: f64 = (0..N)
+            .flat_map(|r| (0..N).filter(move |&c| c != r).map(move |c| (r, c)))
             .map(|(r, c)| a[r][c] * a[r][c])
             .sum();
-        let scale: f64 = (0..4).map(|i| a[i][i] * a[i][i]).sum();
+        let scale: f64 = (0..N).map(|i| a[i][i] * a[i][i]).sum();
         if off <= 1e-30 * scale.max(f64::MIN_POSITIVE) {
             break;
         }
-        for p in 0..3 {
-            for q in (p + 1)..4 {
+        for p in 0..N {
+            for q in (p + 1)..N {
                 if a[p][q] == 0.0 {
                     continue;
                 }
@@ -124,24 +135,27 @@ pub(crate) fn symmetric_eigenvalues(m: &DMat4) -> [f64; 4] {
                 let t = if theta == 0.0 { 1.0 } else { t };
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..4 {
-                    let akp = a[k][p];
-                    let akq = a[k][q];
+                for k in 0..N {
+                    let (akp, akq) = (a[k][p], a[k][q]);
                     a[k][p] = c * akp - s * akq;
                     a[k][q] = s * akp + c * akq;
+                    let (vkp, vkq) = (v[k][p], v[k][q]);
+                    v[k][p] = c * vkp - s * vkq;
+                    v[k][q] = s * vkp + c * vkq;
                 }
-                for k in 0..4 {
-                    let apk = a[p][k];
-                    let aqk = a[q][k];
+                for k in 0..N {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
                     a[p][k] = c * apk - s * aqk;
                     a[q][k] = s * apk + c * aqk;
                 }
             }
         }
     }
-    let mut e = [a[0][0], a[1][1], a[2][2], a[3][3]];
-    e.sort_by(f64::total_cmp);
-    e
+    let mut order: [usize; N] = std::array::from_fn(|i| i);
+    order.sort_by(|&i, &j| a[i][i].total_cmp(&a[j][j]));
+    let values = order.map(|i| a[i][i]);
+    let vectors = order.map(|i| std::array::from_fn(|k| v[k][i]));
+    (values, vectors)
 }
 
 /// 2-norm condition number σmax/σmin (infinite when singular).
@@ -215,6 +229,15 @@ mod tests {
         let expected = [1.0, 2.0, (7.0 - r) / 2.0, (7.0 + r) / 2.0];
         for (got, want) in e.iter().zip(expected) {
             assert!((got - want).abs() < 1e-12, "{e:?}");
+        }
+        // Each eigenvector satisfies M·v = λ·v.
+        let (values, vectors) =
+            symmetric_eigen([[4.0, 1.0, 0.5], [1.0, 3.0, -0.2], [0.5, -0.2, 2.0]]);
+        let mat = glam::DMat3::from_cols_array(&[4.0, 1.0, 0.5, 1.0, 3.0, -0.2, 0.5, -0.2, 2.0]);
+        for (lambda, vector) in values.iter().zip(vectors) {
+            let v = glam::DVec3::from_array(vector);
+            assert!((v.length() - 1.0).abs() < 1e-12);
+            assert!((mat * v - *lambda * v).length() < 1e-12, "{lambda}");
         }
         let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
         let x = solve_spd(&m, b).unwrap();

@@ -182,7 +182,7 @@ fn singular_pose_is_reported() {
         .configuration(theta, &pose)
         .singularity_measures()
         .cond_a;
-    assert!(cond > 1e4, "cond(A) at 90.5° = {cond}");
+    assert!(cond > 1e3, "cond(A) at 90.5° = {cond}");
     // A move to it is refused before it starts.
     let mut sim = adept_sim();
     assert!(matches!(

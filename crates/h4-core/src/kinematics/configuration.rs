@@ -323,6 +323,53 @@ mod tests {
         }
     }
 
+    /// Scaling every length of the robot by 2 changes raw cond(A) but not the scaled measure.
+    #[test]
+    fn scaled_condition_is_the_same_for_a_robot_twice_as_big() {
+        let mut params = Params::default();
+        let g = &mut params.geometry;
+        for length in [
+            &mut g.motor_radius_m,
+            &mut g.arm_length_m,
+            &mut g.rod_length_m,
+            &mut g.joint_offset_m,
+            &mut g.attachment_offset_m,
+        ] {
+            *length *= 2.0;
+        }
+        g.home.position *= 2.0;
+        let big = Robot::new(params).unwrap();
+        let small = Robot::new(Params::default()).unwrap();
+        let pose = PlatePose::new(DVec3::new(0.05, -0.1, -0.5), 0.6);
+        let big_pose = PlatePose::new(pose.position * 2.0, pose.alpha_rad);
+        let (c_small, c_big) = (
+            small.configuration(
+                small
+                    .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+                    .unwrap(),
+                &pose,
+            ),
+            big.configuration(
+                big.inverse_kinematics(&big_pose, WorkingMode::ELBOW_OUT)
+                    .unwrap(),
+                &big_pose,
+            ),
+        );
+        let (raw_small, raw_big) = (
+            linalg::condition_number(&c_small.a),
+            linalg::condition_number(&c_big.a),
+        );
+        assert!(
+            (raw_big / raw_small - 1.0).abs() > 0.1,
+            "{raw_small} {raw_big}"
+        );
+        let (s, b) = (
+            c_small.singularity_measures().cond_a,
+            c_big.singularity_measures().cond_a,
+        );
+        assert!((s - b).abs() < 1e-9 * s, "{s} vs {b}");
+    }
+
     /// Arms turned by the series agree with arms evaluated from sin θ and cos θ.
     #[test]
     fn turned_arms_match_evaluated_arms() {
@@ -344,13 +391,26 @@ mod tests {
         assert!(here.turned(&robot, here.theta + DVec4::X * 0.06).is_none());
     }
 
+    /// The spec's cond(A) in metres, and the scaled measure (h4-model.md: "about 1.7 with the
+    /// rotation column divided by d" at home).
     #[test]
     fn condition_of_a_grows_towards_ninety_degrees() {
-        for (alpha, cond) in [(0.0, 24.0), (40.0, 31.0), (-60.0, 47.0), (80.0, 130.0)] {
-            let got = at_home(alpha).singularity_measures().cond_a;
+        for (alpha, raw, scaled) in [
+            (0.0, 24.0, 1.67),
+            (40.0, 31.0, 2.73),
+            (-60.0, 47.0, 4.76),
+            (80.0, 130.0, 14.5),
+        ] {
+            let cfg = at_home(alpha);
+            let got = linalg::condition_number(&cfg.a);
             assert!(
-                (got - cond).abs() < 0.04 * cond,
+                (got - raw).abs() < 0.04 * raw,
                 "cond(A) at {alpha}° = {got}"
+            );
+            let m = cfg.singularity_measures().cond_a;
+            assert!(
+                (m - scaled).abs() < 0.01 * scaled,
+                "scaled cond(A) at {alpha}° = {m}"
             );
         }
     }

@@ -4,14 +4,18 @@ mod assembly;
 mod configuration;
 mod fk;
 mod ik;
+mod limits;
 mod robot;
 mod singularity;
+mod transmission;
 mod workspace;
 
 pub use assembly::AssemblySide;
 pub use configuration::{Configuration, SingularityError};
 pub use fk::{FkError, FkSettings};
 pub use ik::{Branch, IkError, WorkingMode};
+pub use limits::LimitViolation;
 pub use robot::{Leg, Robot, RobotPoints};
 pub use singularity::SingularityMeasures;
+pub use transmission::{Semiaxis, Transmission};
 pub use workspace::{WorkspaceCell, WorkspaceSlice};

@@ -1,5 +1,7 @@
 //! How close a configuration is to a serial or parallel singularity.
 
+use glam::DMat4;
+
 use super::Configuration;
 use crate::linalg;
 
@@ -9,13 +11,27 @@ pub struct SingularityMeasures {
     /// |B_ii| / (L·M) per leg: the sine of the angle between rod and arm motion, 1 when
     /// perpendicular, 0 at a serial singularity (arm and rod aligned: workspace boundary).
     pub serial_margin: [f64; 4],
-    /// det A (m⁴·rad units mixed; compare only along a path).
+    /// det A (m⁵: three columns in m, the rotation column in m²); its sign tells the two sides
+    /// of the parallel singularity apart. Compare magnitudes only along a path.
     pub det_a: f64,
-    /// 2-norm condition number of A (∞ at a parallel singularity, about 24 at home).
+    /// 2-norm condition number of A with its rotation column divided by the plate's lever d
+    /// (`geometry.joint_offset_m`), so every column is in metres: dimensionless and the same in
+    /// any unit of length or for a robot scaled up or down (1.5 at home, ∞ at the parallel
+    /// singularity). Raw cond(A) would be 24 in metres and 70 in millimetres at home.
     pub cond_a: f64,
 }
 
 impl SingularityMeasures {
+    /// 1 / cond: 1 when the plate moves equally easily in every direction, 0 at the parallel
+    /// singularity.
+    pub fn parallel_margin(&self) -> f64 {
+        if self.cond_a.is_finite() && self.cond_a > 0.0 {
+            1.0 / self.cond_a
+        } else {
+            0.0
+        }
+    }
+
     /// Smallest serial margin over the legs.
     pub fn min_serial_margin(&self) -> f64 {
         self.serial_margin.into_iter().fold(f64::INFINITY, f64::min)
@@ -35,12 +51,19 @@ impl Configuration {
         })
     }
 
-    /// Serial margins, det A and cond(A).
+    /// A with its rotation column divided by d: [s_iᵀ, s_iᵀ(z_b × r_k)/d], all in metres.
+    pub fn scaled_a(&self) -> DMat4 {
+        let mut a = self.a;
+        a.w_axis /= self.joint_offsets[0].length();
+        a
+    }
+
+    /// Serial margins, det A and the scaled cond(A).
     pub fn singularity_measures(&self) -> SingularityMeasures {
         SingularityMeasures {
             serial_margin: self.serial_margins(),
             det_a: self.a.determinant(),
-            cond_a: linalg::condition_number(&self.a),
+            cond_a: linalg::condition_number(&self.scaled_a()),
         }
     }
 }

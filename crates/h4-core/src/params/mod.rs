@@ -31,6 +31,10 @@ pub struct Geometry {
     /// Spacing of the two rods of a parallelogram along the motor axis (0.06 m). The reduced
     /// model treats each pair as one rod on the pair's centre line; the renderer draws both.
     pub rod_spacing_m: f64,
+    /// Diameter of each rod, for interference checks (assumption: 0.011 m, as drawn).
+    pub rod_diameter_m: f64,
+    /// Diameter of the lateral bars, for interference checks (assumption: 0.022 m).
+    pub lateral_bar_diameter_m: f64,
     /// Half length d of the central bar: D1,2 = O_t ± d·u(α) (assumption: 0.07 m).
     pub joint_offset_m: f64,
     /// Offset w of the rod attachments C_i from D_k along y_b (assumption: 0.07 m).
@@ -78,6 +82,9 @@ pub struct Limits {
     pub arm_min_rad: f64,
     /// Upper arm stop (+90°).
     pub arm_max_rad: f64,
+    /// Largest tilt of a ball joint out of the plane normal to its stud (assumption: 45°, what common
+    /// ball joints allow; the Adept path needs 13°).
+    pub ball_joint_max_tilt_rad: f64,
     /// Peak motor torque (paper: 14 N·m, NSK M-SSB014).
     pub max_torque_nm: f64,
     /// Rated motor speed (paper: 3.75 rev/s = 23.56 rad/s).
@@ -104,6 +111,8 @@ impl Default for Geometry {
             arm_length_m: 0.26,
             rod_length_m: 0.48,
             rod_spacing_m: 0.06,
+            rod_diameter_m: 0.011,
+            lateral_bar_diameter_m: 0.022,
             joint_offset_m: 0.07,
             attachment_offset_m: 0.07,
             tool_ratio: 1.0,
@@ -134,6 +143,7 @@ impl Default for Limits {
         Self {
             arm_min_rad: (-40.0_f64).to_radians(),
             arm_max_rad: 90.0_f64.to_radians(),
+            ball_joint_max_tilt_rad: 45.0_f64.to_radians(),
             max_torque_nm: 14.0,
             rated_speed_rad_s: 3.75 * std::f64::consts::TAU,
         }

@@ -70,7 +70,7 @@ impl Params {
     }
 
     /// Every field with the range it must lie in.
-    fn bounded_fields(&self) -> [(&'static str, f64, RangeInclusive<f64>); 28] {
+    fn bounded_fields(&self) -> [(&'static str, f64, RangeInclusive<f64>); 31] {
         let g = &self.geometry;
         let i = &self.inertia;
         let l = &self.limits;
@@ -80,6 +80,12 @@ impl Params {
             ("geometry.arm_length_m", g.arm_length_m, LENGTH_M),
             ("geometry.rod_length_m", g.rod_length_m, LENGTH_M),
             ("geometry.rod_spacing_m", g.rod_spacing_m, 0.0..=1.0),
+            ("geometry.rod_diameter_m", g.rod_diameter_m, 0.0..=0.2),
+            (
+                "geometry.lateral_bar_diameter_m",
+                g.lateral_bar_diameter_m,
+                0.0..=0.5,
+            ),
             ("geometry.joint_offset_m", g.joint_offset_m, OFFSET_M),
             (
                 "geometry.attachment_offset_m",
@@ -119,6 +125,11 @@ impl Params {
             ("inertia.gravity_m_s2", i.gravity_m_s2, 0.0..=100.0),
             ("limits.arm_min_rad", l.arm_min_rad, ANGLE_RAD),
             ("limits.arm_max_rad", l.arm_max_rad, ANGLE_RAD),
+            (
+                "limits.ball_joint_max_tilt_rad",
+                l.ball_joint_max_tilt_rad,
+                0.0..=std::f64::consts::FRAC_PI_2,
+            ),
             ("limits.max_torque_nm", l.max_torque_nm, 1e-3..=1e4),
             ("limits.rated_speed_rad_s", l.rated_speed_rad_s, 1e-3..=1e4),
             (

@@ -164,7 +164,7 @@ impl Simulation {
     /// A point-to-point move from the current desired pose to `target`, speed-limited.
     pub fn move_to(&mut self, target: PlatePose) -> Result<(), SimError> {
         self.robot
-            .joint_reference(&CartesianSample::at_rest(target), self.config.working_mode)
+            .trackable_configuration(&target, self.config.working_mode)
             .map_err(SimError::TargetUnreachable)?;
         let from = self.desired_at(self.time_s).pose;
         let p2p = PointToPoint::with_speed_limits(from, target, 0.8, 4.0, 0.15)?;

@@ -3,7 +3,9 @@
 use glam::DVec4;
 
 use super::CartesianSample;
-use crate::kinematics::{Configuration, IkError, Robot, SingularityError, WorkingMode};
+use crate::kinematics::{
+    Configuration, IkError, LimitViolation, Robot, SingularityError, WorkingMode,
+};
 use crate::pose::PlatePose;
 
 /// Desired motor motion at one instant, with the plate motion it came from.
@@ -23,16 +25,19 @@ pub enum ReferenceError {
     Ik(#[from] IkError),
     #[error(transparent)]
     Singular(#[from] SingularityError),
+    #[error(transparent)]
+    Limit(#[from] LimitViolation),
 }
 
 impl Robot {
-    /// θd = IK(Xd), θ̇d = B⁻¹A·Ẋd, θ̈d = B⁻¹(A·Ẍd − c).
+    /// θd = IK(Xd), θ̇d = B⁻¹A·Ẋd, θ̈d = B⁻¹(A·Ẍd − c). Checks the singularities, not the
+    /// physical limits (see [`Robot::trackable_configuration`]).
     pub fn joint_reference(
         &self,
         plate: &CartesianSample,
         mode: WorkingMode,
     ) -> Result<JointReference, ReferenceError> {
-        let configuration = self.trackable_configuration(&plate.pose, mode)?;
+        let configuration = self.conditioned_configuration(&plate.pose, mode)?;
         let theta = configuration.theta;
         let theta_dot = configuration.joint_rates(plate.velocity)?;
         let theta_ddot =
@@ -46,10 +51,23 @@ impl Robot {
         })
     }
 
-    /// The configuration at a desired pose if it can be tracked: IK exists in `mode` and the
+    /// The configuration at a desired pose if it can be tracked: IK exists in `mode`, the
     /// configuration keeps clear of both singularities (the checks of [`Robot::joint_reference`]
-    /// without the rates).
+    /// without the rates) and breaks none of the robot's physical limits.
     pub fn trackable_configuration(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<Configuration, ReferenceError> {
+        let configuration = self.conditioned_configuration(pose, mode)?;
+        self.check_limits(&configuration)?;
+        Ok(configuration)
+    }
+
+    /// IK in `mode` and a configuration clear of both singularities. The physical limits are
+    /// left to [`Robot::trackable_configuration`], which a simulation applies to its whole
+    /// trajectory before it runs.
+    fn conditioned_configuration(
         &self,
         pose: &PlatePose,
         mode: WorkingMode,

@@ -38,7 +38,7 @@ pub fn sample_pose(robot: &Robot, rng: &mut Rng) -> (PlatePose, DVec4) {
         );
         if let Ok(theta) = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT) {
             let m = robot.configuration(theta, &pose).singularity_measures();
-            if m.min_serial_margin() > 0.15 && m.cond_a < 200.0 {
+            if m.min_serial_margin() > 0.15 && m.cond_a < 20.0 {
                 return (pose, theta);
             }
         }
