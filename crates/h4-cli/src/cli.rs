@@ -59,6 +59,33 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
+    /// A slice of the workspace: which plate positions can be held, and how well.
+    Workspace(WorkspaceArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Height of a horizontal (x–y) slice (m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub z: Option<f64>,
+    /// Depth of a vertical (x–z) slice (m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub y: Option<f64>,
+    /// Plate rotation α (degrees).
+    #[arg(long = "alpha", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub alpha_deg: f64,
+    /// Grid step (m); the slice spans x, y ∈ [−0.6, 0.6] m and z ∈ [−1, 0] m.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    pub step: f64,
+    /// Working mode 0..15: bit i set means leg i+1 elbow-in.
+    #[arg(long, default_value_t = 0)]
+    pub mode: u8,
+    /// Print every cell as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Also draw the slice as a PNG map.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

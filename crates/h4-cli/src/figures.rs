@@ -14,6 +14,10 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use resvg::{tiny_skia, usvg};
 
+mod map;
+
+pub use map::{write_map_png, CellMap};
+
 /// One line on a panel: `y[i]` against `x[i]`, in data units. Points where either is not finite
 /// are skipped and break the line there.
 #[derive(Debug, Clone, Copy)]

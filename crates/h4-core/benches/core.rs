@@ -6,7 +6,8 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion};
 use h4_core::{
     run_cycle, AdeptCycle, ControllerKind, DVec3, DVec4, FkSettings, MotionKinematics, Params,
-    Plant, PlantOptions, PlatePose, Robot, SimConfig, SimplifiedModel, WorkingMode,
+    Plant, PlantOptions, PlatePose, Robot, SimConfig, SimplifiedModel, SlicePlane, WorkingMode,
+    WorkspaceSlice,
 };
 
 fn kinematics(c: &mut Criterion) {
@@ -82,5 +83,41 @@ fn whole_cycle(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, kinematics, dynamics, whole_cycle);
+/// A 61×61 horizontal slice at home height (the app's map), and one row of it (a frame's share
+/// when the app spreads the slice over frames).
+fn workspace(c: &mut Criterion) {
+    let robot = Robot::new(Params::default()).unwrap();
+    let slice = || {
+        WorkspaceSlice::new(
+            SlicePlane::Horizontal { z_m: -0.52 },
+            0.0,
+            WorkingMode::ELBOW_OUT,
+            (-0.61, 0.61),
+            (-0.61, 0.61),
+            0.02,
+        )
+        .unwrap()
+    };
+    c.bench_function("workspace_slice_61x61", |b| {
+        b.iter(|| slice().filled(black_box(&robot)))
+    });
+    c.bench_function("transmission", |b| {
+        let pose = PlatePose::new(DVec3::new(0.05, -0.03, -0.50), 0.2);
+        let theta = robot
+            .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+            .unwrap();
+        let cfg = robot.configuration(theta, &pose);
+        b.iter(|| black_box(&cfg).transmission())
+    });
+    c.bench_function("limit_check", |b| {
+        let pose = PlatePose::new(DVec3::new(0.05, -0.03, -0.50), 0.2);
+        let theta = robot
+            .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+            .unwrap();
+        let cfg = robot.configuration(theta, &pose);
+        b.iter(|| robot.check_limits(black_box(&cfg)))
+    });
+}
+
+criterion_group!(benches, kinematics, dynamics, whole_cycle, workspace);
 criterion_main!(benches);

@@ -44,6 +44,7 @@ pub use kinematics::WorkingMode;
 pub use kinematics::WorkspaceCell;
 pub use kinematics::WorkspaceSlice;
 pub use kinematics::{Semiaxis, Transmission};
+pub use kinematics::{SlicePlane, WorkspaceError, MAX_SLICE_CELLS};
 pub use model_limits::{model_limits_text, ModelLimit, MODEL_LIMITS};
 pub use params::Friction;
 pub use params::Geometry;

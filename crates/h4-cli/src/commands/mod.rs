@@ -3,6 +3,7 @@
 mod kinematics;
 mod paper;
 mod run;
+mod workspace;
 
 use std::path::Path;
 
@@ -32,6 +33,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         } => kinematics::fk(params, [t1_deg, t2_deg, t3_deg, t4_deg]),
         Command::Run(args) => run::run(params, &args),
         Command::Paper { out } => paper::paper(&params, &out),
+        Command::Workspace(args) => workspace::workspace(params, &args),
     }
 }
 

@@ -18,4 +18,4 @@ pub use limits::LimitViolation;
 pub use robot::{Leg, Robot, RobotPoints};
 pub use singularity::SingularityMeasures;
 pub use transmission::{Semiaxis, Transmission};
-pub use workspace::{WorkspaceCell, WorkspaceSlice};
+pub use workspace::{SlicePlane, WorkspaceCell, WorkspaceError, WorkspaceSlice, MAX_SLICE_CELLS};
