@@ -2,7 +2,9 @@
 //!
 //! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0&rot_deg=0`
 //! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in; `rot_deg`: the plate's turn
-//! during the Adept transfer).
+//! during the Adept transfer), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
+//! slice, ellipsoids, assembly modes, Jacobian panel) and, while a lesson is open,
+//! `&lesson=L.S` (lesson L, step S, from 0).
 //! Every key is optional except `v`; a link with an unknown key, a bad number or an
 //! out-of-range value is rejected as a whole, so a half-read scenario never runs.
 
@@ -11,8 +13,8 @@ use h4_core::{ControllerKind, WorkingMode};
 use h4_core::Gains;
 
 use crate::settings::{
-    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
-    TARGET_BOUNDS,
+    LessonProgress, Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE,
+    ROTATION_RANGE_DEG, TARGET_BOUNDS,
 };
 
 /// Version written into links; older or newer links are refused with a notice.
@@ -43,7 +45,7 @@ impl core::fmt::Display for LinkError {
 /// Encodes the scenario part of the settings (not the camera or plot layout).
 pub fn encode(s: &Settings) -> String {
     let t = &s.target;
-    format!(
+    let mut link = format!(
         "v={LINK_VERSION}&mode={}&ctrl={}&kp={}&kd={}&kv={}&dt_ms={}&sat={}&payload_kg={}&tc_s={}&speed={}&loop={}&x={}&y={}&z={}&alpha_deg={}&wm={}&rot_deg={}",
         s.mode.name(),
         s.controller.name(),
@@ -62,7 +64,33 @@ pub fn encode(s: &Settings) -> String {
         t.alpha_rad.to_degrees(),
         s.working_mode.index(),
         s.rotation_deg,
-    )
+    );
+    let v = &s.views;
+    link.push_str(&format!(
+        "&ws={}&ell={}&asm={}&jac={}",
+        u8::from(v.workspace),
+        u8::from(v.ellipsoids),
+        u8::from(v.assembly_modes),
+        u8::from(v.jacobian)
+    ));
+    if let Some(l) = s.lesson {
+        link.push_str(&format!("&lesson={}.{}", l.lesson, l.step));
+    }
+    link
+}
+
+/// `L.S`: a lesson and a step within it, both small.
+fn lesson(key: &str, value: &str) -> Result<LessonProgress, LinkError> {
+    let parsed = value
+        .split_once('.')
+        .and_then(|(l, s)| Some((l.parse::<u8>().ok()?, s.parse::<u8>().ok()?)));
+    match parsed {
+        Some((l, s)) => Ok(LessonProgress {
+            lesson: usize::from(l),
+            step: usize::from(s),
+        }),
+        None => Err(field(key, format!("must be lesson.step, got '{value}'"))),
+    }
 }
 
 fn field(key: &str, reason: impl Into<String>) -> LinkError {
@@ -163,6 +191,11 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
                     in_range(key, value, &deg(&TARGET_BOUNDS.alpha_rad))?.to_radians()
             }
             "wm" => s.working_mode = working_mode(key, value)?,
+            "ws" => s.views.workspace = flag(key, value)?,
+            "ell" => s.views.ellipsoids = flag(key, value)?,
+            "asm" => s.views.assembly_modes = flag(key, value)?,
+            "jac" => s.views.jacobian = flag(key, value)?,
+            "lesson" => s.lesson = Some(lesson(key, value)?),
             _ => return Err(field(key, "is not a known setting")),
         }
     }

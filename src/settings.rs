@@ -12,7 +12,7 @@ pub const CYCLE_TIME_RANGE_S: core::ops::RangeInclusive<f64> = 0.3..=1.5;
 /// Playback speed, from slow motion to real time.
 pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
 /// Turn of the plate during the Adept transfer (°); the singularity sits at ±90°.
-pub const ROTATION_RANGE_DEG: RangeInclusive<f64> = -80.0..=80.0;
+pub const ROTATION_RANGE_DEG: RangeInclusive<f64> = -70.0..=70.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
 
@@ -128,6 +128,33 @@ pub struct Settings {
     pub overlay_previous: bool,
     /// Width of the plots' time window (s).
     pub plot_window_s: f64,
+    /// The kinematics overlays and panels.
+    pub views: KinematicsViews,
+    /// The lesson being followed, if any.
+    pub lesson: Option<LessonProgress>,
+}
+
+/// Which kinematics overlays and panels are shown.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
+pub struct KinematicsViews {
+    /// The horizontal workspace slice through the target, in 3D and as a map.
+    pub workspace: bool,
+    /// The tool's velocity and force ellipsoids.
+    pub ellipsoids: bool,
+    /// Ghosts of every assembly mode for the current motor angles.
+    pub assembly_modes: bool,
+    /// A, B and J at the current pose.
+    pub jacobian: bool,
+}
+
+/// Where a student is in a lesson.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct LessonProgress {
+    /// Index into the lesson list.
+    pub lesson: usize,
+    /// Step within the lesson.
+    pub step: usize,
 }
 
 impl Default for Settings {
@@ -147,6 +174,8 @@ impl Default for Settings {
             target: PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 0.0),
             overlay_previous: true,
             plot_window_s: 2.0,
+            views: KinematicsViews::default(),
+            lesson: None,
         }
     }
 }
