@@ -14,6 +14,7 @@ use crate::settings::{Mode, Settings, TARGET_BOUNDS};
 use crate::target::{self, KinematicState};
 use crate::ui::{self, Notice};
 use crate::view3d::{self, Handle, Scene, ViewResponse};
+use crate::workspace_view::WorkspaceView;
 use crate::{export, link};
 
 /// The H4 simulator app. Settings persist; everything else is runtime state.
@@ -38,7 +39,16 @@ pub struct H4App {
     show_about: bool,
     /// The app's own CPU time per frame.
     frame_clock: FrameClock,
+    /// The workspace slice through the target (kinematic mode, when shown).
+    workspace: WorkspaceView,
+    map_texture: ui::MapTexture,
 }
+
+/// Time a frame may spend on the workspace slice.
+const WORKSPACE_BUDGET: web_time::Duration = web_time::Duration::from_micros(1500);
+/// Drawn size of the ellipsoids: metres per (m/s per rad/s) and per (N per N·m).
+const VELOCITY_ELLIPSOID_SCALE: f64 = 0.4;
+const FORCE_ELLIPSOID_SCALE: f64 = 0.02;
 
 impl H4App {
     /// Called once by eframe before the first frame.
@@ -92,6 +102,8 @@ impl H4App {
             pending_copy: None,
             show_about: false,
             frame_clock: FrameClock::default(),
+            workspace: WorkspaceView::default(),
+            map_texture: ui::MapTexture::default(),
         };
         if app.robot.is_none() {
             app.notices
@@ -157,6 +169,19 @@ impl H4App {
         self.runner.error.as_ref()
     }
 
+    /// Motor angles drawn now.
+    pub fn drawn_theta(&self) -> Option<DVec4> {
+        self.displayed().map(|d| d.0)
+    }
+
+    /// In kinematic mode, the arm stop the drawn pose breaks (other working modes only).
+    pub fn beyond_stops(&self) -> Option<h4_core::IkError> {
+        if self.settings.mode.is_dynamic() {
+            return None;
+        }
+        self.kinematic.as_ref()?.last_good.beyond_stops
+    }
+
     /// Motor angles and plate pose of the configuration drawn now.
     fn displayed(&self) -> Option<(DVec4, PlatePose)> {
         if self.settings.mode.is_dynamic() {
@@ -176,6 +201,19 @@ impl H4App {
         self.runner.frame(dt, &self.settings);
         if self.runner.playing {
             ctx.request_repaint();
+        }
+        if self.settings.mode == Mode::Kinematic && self.settings.views.workspace {
+            if let Some(robot) = self.robot.as_ref() {
+                self.workspace.update(
+                    robot,
+                    &self.settings.target,
+                    self.settings.working_mode,
+                    WORKSPACE_BUDGET,
+                );
+                if self.workspace.slice().is_some_and(|s| !s.is_complete()) {
+                    ctx.request_repaint();
+                }
+            }
         }
     }
 
@@ -206,6 +244,7 @@ impl H4App {
                     let measures = self.measures(displayed);
                     let view = ui::TargetView {
                         target_error: self.target_error.as_ref(),
+                        beyond_stops: self.beyond_stops(),
                         theta: displayed.map(|d| d.0),
                         pose: displayed.map(|d| d.1),
                         measures,
@@ -216,6 +255,8 @@ impl H4App {
         if self.settings.mode.is_dynamic() {
             self.metrics_panel_ui(ui);
             self.plots_panel_ui(ui);
+        } else {
+            self.kinematics_panel_ui(ui, &mut out);
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -231,6 +272,7 @@ impl H4App {
                     view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
                 widgets.view3d = Some(response.rect);
                 widgets.target_handle = self.target_rect(&response);
+                self.label_legs(ui, &response);
                 self.handle_view(&response, &mut out);
             });
         ui::about_model_ui(ui.ctx(), &mut self.show_about);
@@ -259,6 +301,50 @@ impl H4App {
         let (theta, pose) = displayed?;
         let robot = self.robot.as_ref()?;
         Some(robot.configuration(theta, &pose).singularity_measures())
+    }
+
+    /// The kinematics panel on the right (kinematic mode).
+    fn kinematics_panel_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+        let Some(robot) = self.robot.as_ref() else {
+            return;
+        };
+        let configuration = self
+            .displayed()
+            .map(|(theta, pose)| robot.configuration(theta, &pose));
+        egui::Panel::right("kinematics")
+            .resizable(true)
+            .default_size(300.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    let view = ui::KinematicsView {
+                        configuration: configuration.as_ref(),
+                        workspace: &self.workspace,
+                        target: self.settings.target,
+                    };
+                    ui::kinematics_ui(ui, &mut self.settings, &view, &mut self.map_texture, out);
+                });
+            });
+    }
+
+    /// Leg numbers beside the motors, over the 3D view.
+    fn label_legs(&self, ui: &egui::Ui, response: &ViewResponse) {
+        let Some(robot) = self.robot.as_ref() else {
+            return;
+        };
+        let painter = ui.painter_at(response.rect);
+        for (i, leg) in robot.legs().iter().enumerate() {
+            let at = (leg.motor_in_base * 1.35 + glam::DVec3::new(0.0, 0.0, 0.06)).as_vec3();
+            if let Some(p) = self.settings.camera.project(response.rect, at) {
+                painter.text(
+                    p,
+                    egui::Align2::CENTER_CENTER,
+                    format!("{}", i + 1),
+                    egui::FontId::proportional(18.0),
+                    egui::Color32::from_rgb(235, 235, 240),
+                );
+            }
+        }
     }
 
     fn top_bar_ui(&mut self, ui: &mut egui::Ui) {
@@ -371,7 +457,19 @@ impl H4App {
         robot_scene::add_floor(&mut scene);
         if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
             let rod_spacing_m = robot.params().geometry.rod_spacing_m;
-            robot_scene::add_robot(&mut scene, &robot.points(theta, &pose), rod_spacing_m);
+            let kinematic = self.settings.mode == Mode::Kinematic;
+            let configuration = robot.configuration(theta, &pose);
+            let tint = kinematic
+                .then(|| robot_scene::SingularityTint::of(&configuration.singularity_measures()));
+            robot_scene::add_robot(
+                &mut scene,
+                &robot.points(theta, &pose),
+                rod_spacing_m,
+                tint.as_ref(),
+            );
+            if kinematic {
+                self.add_kinematics_overlays(&mut scene, &configuration);
+            }
         }
         let mut handles = Vec::new();
         if let Some(sim) = self.runner.sim() {
@@ -407,6 +505,30 @@ impl H4App {
             });
         }
         (scene, handles)
+    }
+
+    /// Ellipsoids at the tool and the workspace outline, when shown.
+    fn add_kinematics_overlays(&self, scene: &mut Scene, configuration: &h4_core::Configuration) {
+        let views = self.settings.views;
+        if views.ellipsoids {
+            if let Ok(t) = configuration.transmission() {
+                let tool = configuration.pose.position - glam::DVec3::new(0.0, 0.0, 0.085);
+                let blue = egui::Color32::from_rgb(90, 160, 255);
+                let orange = egui::Color32::from_rgb(255, 150, 60);
+                robot_scene::add_ellipsoid(
+                    scene,
+                    tool,
+                    &t.velocity,
+                    VELOCITY_ELLIPSOID_SCALE,
+                    blue,
+                );
+                robot_scene::add_ellipsoid(scene, tool, &t.force, FORCE_ELLIPSOID_SCALE, orange);
+            }
+        }
+        if views.workspace {
+            let colour = egui::Color32::from_rgb(120, 230, 140);
+            robot_scene::add_segments(scene, self.workspace.outline(), colour);
+        }
     }
 
     /// Screen rectangle of the target sphere (for the browser test), when it is shown.
@@ -514,6 +636,7 @@ impl H4App {
                     self.notices.remove(i);
                 }
             }
+            Command::SetWorkingMode(mode) => self.set_working_mode(mode),
         }
     }
 
@@ -561,6 +684,30 @@ impl H4App {
         self.refresh_target();
         if send && mode == Mode::FollowTarget && self.target_error.is_none() {
             self.issue_move();
+        }
+    }
+
+    /// Switches elbow-in/out per leg, and says what a real robot would have to do.
+    fn set_working_mode(&mut self, mode: h4_core::WorkingMode) {
+        let before = self.settings.working_mode;
+        self.settings.working_mode = mode;
+        if let (Some(k), Some(robot)) = (self.kinematic.as_mut(), self.robot.as_ref()) {
+            k.set_working_mode(robot, mode, self.settings.target);
+        }
+        if self.settings.mode.is_dynamic() {
+            self.runner.rebuild(&self.settings, None);
+        }
+        self.refresh_target();
+        let flipped: Vec<String> = (0..4)
+            .filter(|&i| before.0[i] != mode.0[i])
+            .map(|i| (i + 1).to_string())
+            .collect();
+        if !flipped.is_empty() {
+            self.notices.push(Notice::info(format!(
+                "Working mode {}: leg {} switched. A real H4 cannot do this in place: each arm would swing through its serial singularity (arm and rod in line).",
+                mode.index(),
+                flipped.join(", ")
+            )));
         }
     }
 

@@ -23,4 +23,6 @@ pub enum Command {
     ExportCsv,
     ExportJson,
     DismissNotice(usize),
+    /// Elbow-in or -out per leg changed.
+    SetWorkingMode(h4_core::WorkingMode),
 }

@@ -18,6 +18,7 @@ mod settings;
 mod target;
 mod ui;
 pub mod view3d;
+mod workspace_view;
 
 pub use app::H4App;
 pub use error::{ExportError, TargetError};

@@ -27,6 +27,17 @@ mod palette {
     pub const GRID_MAJOR: Color32 = Color32::from_rgba_premultiplied(100, 108, 120, 255);
 }
 
+/// Green far from a singularity, amber nearer, red close (margin 1 best, 0 singular).
+pub fn margin_colour(margin: f64) -> Color32 {
+    if margin < 0.15 {
+        Color32::from_rgb(235, 80, 70)
+    } else if margin < 0.35 {
+        Color32::from_rgb(230, 180, 60)
+    } else {
+        Color32::from_rgb(90, 190, 110)
+    }
+}
+
 fn f(p: DVec3) -> Vec3 {
     p.as_vec3()
 }
@@ -70,7 +81,29 @@ pub fn add_floor(scene: &mut Scene) {
 /// The robot: frame, motors, arms, parallelogram rods, ball joints, traveling plate and tool.
 /// `rod_spacing_m`: the distance between the two rods of each parallelogram
 /// (`geometry.rod_spacing_m`); the model's single rod runs midway between them.
-pub fn add_robot(scene: &mut Scene, p: &RobotPoints, rod_spacing_m: f64) {
+/// Colours that show how close the robot is to a singularity: each leg's rods by its serial
+/// margin, the central bar by the parallel margin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SingularityTint {
+    pub legs: [Color32; 4],
+    pub plate: Color32,
+}
+
+impl SingularityTint {
+    pub fn of(measures: &h4_core::SingularityMeasures) -> Self {
+        Self {
+            legs: measures.serial_margin.map(margin_colour),
+            plate: margin_colour(measures.parallel_margin()),
+        }
+    }
+}
+
+pub fn add_robot(
+    scene: &mut Scene,
+    p: &RobotPoints,
+    rod_spacing_m: f64,
+    tint: Option<&SingularityTint>,
+) {
     // Frame the motors hang from.
     scene.cuboid(
         Vec3::new(0.0, 0.0, 0.075),
@@ -101,7 +134,8 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints, rod_spacing_m: f64) {
         // Parallelogram: two rods with ball joints at both ends.
         for side in [-1.0, 1.0] {
             let off = side * half_rod * y;
-            scene.cylinder(b + off, c + off, 0.0055, palette::ROD);
+            let rod = tint.map_or(palette::ROD, |t| t.legs[i]);
+            scene.cylinder(b + off, c + off, 0.0055, rod);
             scene.sphere(b + off, 0.011, palette::BALL);
             scene.sphere(c + off, 0.011, palette::BALL);
         }
@@ -131,7 +165,7 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints, rod_spacing_m: f64) {
         o - Vec3::new(0.0, 0.0, 0.014),
         Vec3::new(0.095, 0.02, 0.008),
         Quat::from_rotation_z(alpha),
-        palette::CENTRAL,
+        tint.map_or(palette::CENTRAL, |t| t.plate),
     );
     // Tool: shaft down from the central bar, a disc, and a pointer showing its rotation.
     let tool = p.tool_angle_rad as f32;
@@ -155,6 +189,33 @@ pub fn add_robot(scene: &mut Scene, p: &RobotPoints, rod_spacing_m: f64) {
         0.05,
         palette::SHADOW,
     );
+}
+
+/// An ellipsoid as its three principal ellipses, semi-axes `scale`·length along each direction.
+pub fn add_ellipsoid(
+    scene: &mut Scene,
+    centre: DVec3,
+    axes: &[h4_core::Semiaxis; 3],
+    scale: f64,
+    color: Color32,
+) {
+    const SEGMENTS: usize = 48;
+    let axis = |k: usize| axes[k].direction * axes[k].length * scale;
+    for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+        let (u, v) = (axis(a), axis(b));
+        let points = (0..=SEGMENTS).map(|k| {
+            let t = std::f64::consts::TAU * k as f64 / SEGMENTS as f64;
+            centre + u * t.cos() + v * t.sin()
+        });
+        add_path(scene, points, color);
+    }
+}
+
+/// Separate segments in one colour (e.g. the outline of a workspace slice).
+pub fn add_segments(scene: &mut Scene, segments: &[(DVec3, DVec3)], color: Color32) {
+    for (a, b) in segments {
+        scene.segment(f(*a), f(*b), color);
+    }
 }
 
 /// Size of the target marker and its height handle (m).

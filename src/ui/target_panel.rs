@@ -12,6 +12,8 @@ use crate::settings::TARGET_BOUNDS;
 pub struct TargetView<'a> {
     /// Why the target cannot be reached, if it cannot.
     pub target_error: Option<&'a TargetError>,
+    /// The arm stop the drawn pose breaks (another working mode, drawn anyway).
+    pub beyond_stops: Option<h4_core::IkError>,
     /// Motor angles of the drawn configuration.
     pub theta: Option<DVec4>,
     pub pose: Option<PlatePose>,
@@ -92,9 +94,19 @@ pub fn target_ui(
         Some(reason) => {
             ui.colored_label(RED, crate::app::sentence(&describe(reason)));
         }
-        None => {
-            ui.weak("Reachable.");
-        }
+        None => match view.beyond_stops {
+            Some(stop) => {
+                ui.colored_label(
+                    egui::Color32::from_rgb(230, 180, 60),
+                    format!(
+                        "Drawn anyway, to show the mode: {stop}. This H4's stops allow only the all-out mode."
+                    ),
+                );
+            }
+            None => {
+                ui.weak("Reachable.");
+            }
+        },
     }
     ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
 
@@ -118,25 +130,17 @@ pub fn target_ui(
             fmt(p.alpha_rad.to_degrees(), 1)
         ));
     }
-    ui.label("Working mode: all elbows out (1 of 16)");
     if let Some(m) = view.measures {
         let serial = m.min_serial_margin();
-        // cond(A) is about 24 at home and grows without bound at the parallel singularity.
-        let parallel = (24.0 / m.cond_a).clamp(0.0, 1.0);
+        let parallel = m.parallel_margin();
         let closeness = serial.min(parallel);
-        let color = if closeness < 0.15 {
-            RED
-        } else if closeness < 0.35 {
-            egui::Color32::from_rgb(230, 180, 60)
-        } else {
-            egui::Color32::from_rgb(90, 190, 110)
-        };
+        let color = crate::robot_scene::margin_colour(closeness);
         ui.label(format!(
             "Serial margin {}   cond(A) {}",
             fmt(serial, 2),
-            fmt(m.cond_a, 0)
+            fmt(m.cond_a, 2)
         ))
-        .on_hover_text("Serial margin: 1 = arm and rod perpendicular, 0 = aligned (workspace edge). cond(A) grows toward the parallel singularity near α = ±90°.");
+        .on_hover_text("Serial margin: 1 = arm and rod perpendicular, 0 = aligned (workspace edge). cond(A), with A's rotation column divided by d so it has no unit, is 1.67 at home and grows without bound toward the parallel singularity near α = ±90°.");
         ui.add(
             egui::ProgressBar::new(closeness.clamp(0.0, 1.0) as f32)
                 .fill(color)

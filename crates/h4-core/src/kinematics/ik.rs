@@ -124,6 +124,27 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<DVec4, IkError> {
+        let theta = self.inverse_kinematics_ignoring_stops(pose, mode)?;
+        let limits = &self.params().limits;
+        match (0..4).find(|&leg| !(limits.arm_min_rad..=limits.arm_max_rad).contains(&theta[leg])) {
+            Some(leg) => Err(IkError::OutOfRange {
+                leg: leg + 1,
+                angle_rad: theta[leg],
+                min_rad: limits.arm_min_rad,
+                max_rad: limits.arm_max_rad,
+            }),
+            None => Ok(theta),
+        }
+    }
+
+    /// Eq. (2) for all four legs in a working mode, wherever the arms end up: with the default
+    /// stops (−40° to 90°) only the all-out mode stays inside them, so this is how the other
+    /// 15 modes can be shown at all.
+    pub fn inverse_kinematics_ignoring_stops(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<DVec4, IkError> {
         if !pose.is_finite() {
             return Err(IkError::NonFinite);
         }
@@ -132,20 +153,10 @@ impl Robot {
                 alpha_rad: pose.alpha_rad,
             });
         }
-        let mut theta = [0.0; 4];
-        let limits = &self.params().limits;
         let attachments = self.attachments(pose);
+        let mut theta = [0.0; 4];
         for (leg, angle) in theta.iter_mut().enumerate() {
-            let a = self.leg_angle_to(leg, attachments[leg], mode.0[leg])?;
-            if a < limits.arm_min_rad || a > limits.arm_max_rad {
-                return Err(IkError::OutOfRange {
-                    leg: leg + 1,
-                    angle_rad: a,
-                    min_rad: limits.arm_min_rad,
-                    max_rad: limits.arm_max_rad,
-                });
-            }
-            *angle = a;
+            *angle = self.leg_angle_to(leg, attachments[leg], mode.0[leg])?;
         }
         Ok(DVec4::from_array(theta))
     }

@@ -1,0 +1,324 @@
+//! The kinematics panel: working mode per leg, singularities, the velocity model A·Ẋ = B·θ̇
+//! with J = A⁻¹B, the velocity and force ellipsoids, and the workspace map. (On screen the
+//! notation keeps to the glyphs of egui's default font: dX/dt for Ẋ, A^-1 for A⁻¹.)
+
+use egui::{Color32, RichText};
+use glam::DMat4;
+use h4_core::{Branch, Configuration, PlatePose, WorkingMode, WorkspaceCell};
+
+use crate::command::Command;
+use crate::robot_scene::margin_colour;
+use crate::settings::Settings;
+use crate::workspace_view::WorkspaceView;
+
+/// What the panel shows.
+#[derive(Debug)]
+pub struct KinematicsView<'a> {
+    /// The configuration drawn now.
+    pub configuration: Option<&'a Configuration>,
+    pub workspace: &'a WorkspaceView,
+    pub target: PlatePose,
+}
+
+/// The workspace map's texture and the workspace revision it shows.
+#[derive(Default)]
+pub struct MapTexture(Option<(u64, egui::TextureHandle)>);
+
+impl core::fmt::Debug for MapTexture {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_tuple("MapTexture")
+            .field(&self.0.as_ref().map(|(revision, _)| revision))
+            .finish()
+    }
+}
+
+/// Map cells where a physical limit is broken.
+const LIMIT_COLOUR: Color32 = Color32::from_rgb(150, 80, 200);
+
+/// Below this margin a singularity is "near" (warning colour and text).
+const NEAR: f64 = 0.15;
+
+pub fn kinematics_ui(
+    ui: &mut egui::Ui,
+    settings: &mut Settings,
+    view: &KinematicsView<'_>,
+    map: &mut MapTexture,
+    out: &mut Vec<Command>,
+) {
+    working_mode_ui(ui, settings.working_mode, out);
+    ui.separator();
+    if let Some(cfg) = view.configuration {
+        singularities_ui(ui, cfg);
+        ui.separator();
+        let jacobian = egui::CollapsingHeader::new("Velocity model: A, B and J")
+            .open(Some(settings.views.jacobian))
+            .show(ui, |ui| jacobian_ui(ui, cfg));
+        if jacobian
+            .header_response
+            .on_hover_text("The matrices of A·dX/dt = B·dθ/dt at the pose shown, live")
+            .clicked()
+        {
+            settings.views.jacobian = !settings.views.jacobian;
+        }
+        ui.separator();
+        transmission_ui(ui, cfg, &mut settings.views.ellipsoids);
+        ui.separator();
+    }
+    workspace_ui(ui, view, &mut settings.views.workspace, map);
+}
+
+fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>) {
+    ui.heading("Working mode");
+    ui.label(format!(
+        "Mode {} of 16: each leg's elbow out or in (the two roots of eq. 2).",
+        mode.index()
+    ));
+    ui.horizontal_wrapped(|ui| {
+        for leg in 0..4 {
+            let inward = mode.0[leg] == Branch::ElbowIn;
+            let text = format!("Leg {}: {}", leg + 1, if inward { "in" } else { "out" });
+            if ui
+                .selectable_label(inward, text)
+                .on_hover_text(
+                    "Flip this leg's elbow between out (the −√ root of eq. 2) and in (the +√ root)",
+                )
+                .clicked()
+            {
+                let mut next = mode;
+                next.0[leg] = if inward {
+                    Branch::ElbowOut
+                } else {
+                    Branch::ElbowIn
+                };
+                out.push(Command::SetWorkingMode(next));
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        for (label, mode_all, tip) in [
+            (
+                "All out",
+                WorkingMode::ELBOW_OUT,
+                "Every elbow outward: the mode the H4 is built in",
+            ),
+            (
+                "All in",
+                WorkingMode([Branch::ElbowIn; 4]),
+                "Every elbow inward (most poses then break the arm stops)",
+            ),
+        ] {
+            if ui.button(label).on_hover_text(tip).clicked() && mode != mode_all {
+                out.push(Command::SetWorkingMode(mode_all));
+            }
+        }
+    });
+}
+
+fn singularities_ui(ui: &mut egui::Ui, cfg: &Configuration) {
+    ui.heading("Singularities");
+    let m = cfg.singularity_measures();
+    ui.label("Serial margin per leg: |sin| of the angle between arm motion and rod (1 best, 0 at the workspace edge)")
+        .on_hover_text("B_ii / (|∂B_i/∂θ_i|·|s_i|), from B = diag(s_i·∂B_i/∂θ_i)");
+    for (leg, margin) in m.serial_margin.iter().enumerate() {
+        ui.add(
+            egui::ProgressBar::new(margin.clamp(0.0, 1.0) as f32)
+                .fill(margin_colour(*margin))
+                .text(format!("leg {}: {:.2}", leg + 1, margin)),
+        );
+    }
+    let parallel = m.parallel_margin();
+    ui.add(
+        egui::ProgressBar::new(parallel.clamp(0.0, 1.0) as f32)
+            .fill(margin_colour(parallel))
+            .text(format!("parallel: 1/cond(A) = {:.2}", parallel)),
+    )
+    .on_hover_text("cond(A) with the rotation column divided by d, so it has no unit: 1.67 at home, ∞ where det A = 0");
+    if let Some(leg) = (0..4).find(|&i| m.serial_margin[i] < NEAR) {
+        warn(ui, &format!("Leg {} is near a serial singularity: its rod is almost in line with the arm's motion. The plate is at the edge of the workspace; that motor barely moves the plate.", leg + 1));
+    }
+    if parallel < NEAR {
+        warn(ui, "Near the parallel singularity (det A near 0, around α = ±90°): the plate could move with the motors locked, and the torques to hold it grow without bound.");
+    }
+    let p = cfg.pose;
+    if p.position.y.abs() < 0.005 && p.alpha_rad.abs() < 1f64.to_radians() {
+        ui.label(RichText::new("On y = 0 with α = 0 a real plate could also roll about the D1–D2 line: a constraint singularity of the full plate that this model (translating lateral bars) cannot show.").small().weak());
+    }
+}
+
+fn warn(ui: &mut egui::Ui, text: &str) {
+    ui.label(RichText::new(text).color(Color32::from_rgb(240, 170, 70)));
+}
+
+/// A 4×4 matrix as a grid of numbers, three significant digits.
+fn matrix_ui(ui: &mut egui::Ui, id: &str, m: &DMat4) {
+    egui::Grid::new(id).striped(true).show(ui, |ui| {
+        for r in 0..4 {
+            for c in 0..4 {
+                ui.monospace(format!("{:>8.3}", m.col(c)[r]));
+            }
+            ui.end_row();
+        }
+    });
+}
+
+fn jacobian_ui(ui: &mut egui::Ui, cfg: &Configuration) {
+    ui.label("A·dX/dt = B·dθ/dt, so dX/dt = J·dθ/dt with J = A^-1·B; X = (x, y, z, α), θ the motor angles.");
+    ui.label(RichText::new("A: row i = [s_i, s_i·(z × r_k)] (m; last column m²)").small());
+    matrix_ui(ui, "matrix_a", &cfg.a);
+    ui.label(
+        RichText::new(format!(
+            "B = diag({:.3}, {:.3}, {:.3}, {:.3}) m², B_ii = s_i·∂B_i/∂θ_i",
+            cfg.b.x, cfg.b.y, cfg.b.z, cfg.b.w
+        ))
+        .small(),
+    );
+    match cfg.jacobian() {
+        Ok(j) => {
+            ui.label(RichText::new("J = A^-1·B (rows x, y, z in m/rad; α in rad/rad)").small());
+            matrix_ui(ui, "matrix_j", &j);
+        }
+        Err(e) => warn(ui, &format!("J does not exist here: {e}.")),
+    }
+    let m = cfg.singularity_measures();
+    ui.label(format!(
+        "det A = {:.3e} m⁵   cond(A) = {:.2}",
+        m.det_a, m.cond_a
+    ));
+}
+
+fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {
+    ui.checkbox(show, "Show velocity and force ellipsoids at the tool")
+        .on_hover_text("Velocity: every tool velocity that motor speeds |dθ/dt| ≤ 1 rad/s can give (blue). Force: every force the motors can hold with |τ| ≤ 1 N·m (orange).");
+    let Ok(t) = cfg.transmission() else {
+        warn(ui, "No ellipsoids at a singularity.");
+        return;
+    };
+    let axes = |a: [h4_core::Semiaxis; 3]| {
+        format!("{:.3}, {:.3}, {:.3}", a[0].length, a[1].length, a[2].length)
+    };
+    ui.label(
+        RichText::new(format!(
+            "Velocity semi-axes: {} m/s per rad/s",
+            axes(t.velocity)
+        ))
+        .small(),
+    );
+    ui.label(
+        RichText::new(format!(
+            "Rotation: up to {:.2} rad/s per rad/s",
+            t.rotation_gain
+        ))
+        .small(),
+    );
+    ui.label(RichText::new(format!("Force semi-axes: {} N per N·m", axes(t.force))).small());
+}
+
+fn workspace_ui(
+    ui: &mut egui::Ui,
+    view: &KinematicsView<'_>,
+    show: &mut bool,
+    map: &mut MapTexture,
+) {
+    ui.checkbox(show, "Show the workspace slice through the target")
+        .on_hover_text(
+            "Where the plate can be held at the target's height and α, in this working mode",
+        );
+    if !*show {
+        return;
+    }
+    let Some(slice) = view.workspace.slice() else {
+        return;
+    };
+    let size = ui.available_width().min(240.0);
+    let texture = map_texture(ui.ctx(), view.workspace.revision, slice, map);
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::hover());
+    let uv = egui::Rect::from_min_max(egui::pos2(0.0, 1.0), egui::pos2(1.0, 0.0));
+    ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
+    // The target on the map (x right, y up).
+    let (u0, u1) = slice.u_range_m;
+    let (v0, v1) = slice.v_range_m;
+    let t = view.target.position;
+    let at = egui::pos2(
+        rect.left() + ((t.x - u0) / (u1 - u0)) as f32 * rect.width(),
+        rect.bottom() - ((t.y - v0) / (v1 - v0)) as f32 * rect.height(),
+    );
+    if rect.contains(at) {
+        ui.painter()
+            .circle_stroke(at, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
+    }
+    let status = if slice.is_complete() {
+        format!(
+            "{:.0} % of this ±{:.1} m square is reachable",
+            100.0 * slice.reachable_fraction(),
+            u1
+        )
+    } else {
+        format!("computing… {:.0} %", 100.0 * slice.progress())
+    };
+    ui.label(RichText::new(format!(
+        "z = {:.0} mm, α = {:.0}°: {status}. Green: far from singularities; amber, red: near one; grey: out of reach; purple: a physical limit (ball joints, rods).",
+        slice_z_mm(slice),
+        slice.alpha_rad.to_degrees()
+    )).small());
+    match view.workspace.alpha_range() {
+        Some(Some((lo, hi))) => {
+            ui.label(format!(
+                "At the target's x, y, z the plate can turn from α = {:.1}° to {:.1}°.",
+                lo.to_degrees(),
+                hi.to_degrees()
+            ));
+        }
+        Some(None) => {
+            ui.label("The plate cannot be held at the target's position with this α.");
+        }
+        None => {}
+    }
+}
+
+fn slice_z_mm(slice: &h4_core::WorkspaceSlice) -> f64 {
+    match slice.plane {
+        h4_core::SlicePlane::Horizontal { z_m } => z_m * 1e3,
+        h4_core::SlicePlane::Vertical { y_m } => y_m * 1e3,
+    }
+}
+
+/// The slice as a texture, rebuilt only when the slice changed.
+fn map_texture(
+    ctx: &egui::Context,
+    revision: u64,
+    slice: &h4_core::WorkspaceSlice,
+    map: &mut MapTexture,
+) -> egui::TextureHandle {
+    if let Some((rev, texture)) = map.0.as_ref() {
+        if *rev == revision {
+            return texture.clone();
+        }
+    }
+    let pixels: Vec<Color32> = (0..slice.rows)
+        .flat_map(|r| (0..slice.columns).map(move |c| (c, r)))
+        .map(|(c, r)| cell_colour(slice.cell(c, r)))
+        .collect();
+    let image = egui::ColorImage::new([slice.columns, slice.rows], pixels);
+    let texture = match map.0.take() {
+        Some((_, mut texture)) => {
+            texture.set(image, egui::TextureOptions::NEAREST);
+            texture
+        }
+        None => ctx.load_texture("workspace_map", image, egui::TextureOptions::NEAREST),
+    };
+    map.0 = Some((revision, texture.clone()));
+    texture
+}
+
+fn cell_colour(cell: Option<&WorkspaceCell>) -> Color32 {
+    match cell {
+        Some(WorkspaceCell::Reachable {
+            min_serial_margin,
+            parallel_margin,
+        }) => margin_colour(min_serial_margin.min(*parallel_margin)),
+        Some(WorkspaceCell::Blocked(_)) => LIMIT_COLOUR,
+        Some(WorkspaceCell::NearSingular(_)) => Color32::from_rgb(150, 40, 40),
+        Some(WorkspaceCell::Pending) => Color32::from_gray(30),
+        _ => Color32::from_gray(70),
+    }
+}

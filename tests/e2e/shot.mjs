@@ -1,0 +1,33 @@
+// Screenshots of the built app for a person to look at (not part of CI):
+//   node tests/e2e/shot.mjs OUT.png WIDTHxHEIGHT '#v=1&mode=kinematic&ws=1' [WAIT_MS] [ZOOM]
+// Serves dist/ on 127.0.0.1, opens the page with the link, waits, saves a PNG.
+import { createServer } from 'node:http';
+import { createReadStream, existsSync, statSync } from 'node:fs';
+import { dirname, extname, join, normalize, resolve, sep } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const REPO = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
+const [out, size = '1280x800', link = '', wait = '4000', zoom = '1'] = process.argv.slice(2);
+const [width, height] = size.split('x').map(Number);
+const root = join(REPO, 'dist');
+const MIME = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' };
+const server = createServer((req, res) => {
+  let rel = decodeURIComponent(new URL(req.url ?? '/', 'http://127.0.0.1').pathname);
+  if (rel.endsWith('/')) rel += 'index.html';
+  const file = normalize(join(root, rel));
+  if (!file.startsWith(root + sep) || !existsSync(file) || !statSync(file).isFile()) return void res.writeHead(404).end();
+  res.writeHead(200, { 'content-type': MIME[extname(file)] ?? 'application/octet-stream' });
+  createReadStream(file).pipe(res);
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const browser = await chromium.launch({ executablePath: process.env.H4_E2E_CHROMIUM ?? '/usr/bin/chromium',
+  args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
+const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: Number(zoom) });
+page.on('console', (m) => { if (m.type() === 'error') console.log('console error:', m.text()); });
+await page.goto(`http://127.0.0.1:${server.address().port}/${link}`);
+await page.waitForTimeout(Number(wait));
+await page.screenshot({ path: out });
+await browser.close();
+server.close();
+console.log('saved', out);

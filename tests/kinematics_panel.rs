@@ -1,0 +1,80 @@
+//! The kinematics panel: working modes per leg, the Jacobian, the workspace map.
+
+mod support;
+
+use egui_kittest::kittest::Queryable as _;
+use h4_core::Branch;
+use h4_sim::{H4App, Mode, Settings};
+
+fn kinematic() -> Settings {
+    Settings {
+        mode: Mode::Kinematic,
+        ..Settings::default()
+    }
+}
+
+/// Flipping leg 3 to elbow-in redraws it in the other root of eq. (2) (beyond the stops, said
+/// so) and explains that a real robot would pass a serial singularity; "All out" brings it back.
+#[test]
+fn switching_a_leg_to_elbow_in_redraws_it_and_explains() {
+    let mut h = support::harness(H4App::headless(kinematic()));
+    h.run_steps(2);
+    let before = h.state().drawn_theta().unwrap();
+    h.get_by_label("Leg 3: out").click();
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.settings().working_mode.0[2], Branch::ElbowIn);
+    let after = app.drawn_theta().unwrap();
+    assert!(
+        (after.z - before.z).abs() > 1.0,
+        "θ3 {} → {}",
+        before.z,
+        after.z
+    );
+    assert!((after.x - before.x).abs() < 1e-9, "leg 1 unchanged");
+    assert!(app
+        .notices()
+        .iter()
+        .any(|n| n.text.contains("serial singularity")));
+    h.get_by_label_contains("Drawn anyway, to show the mode");
+    h.get_by_label("Leg 3: in");
+    h.get_by_label("All out").click();
+    h.run_steps(3);
+    assert_eq!(
+        h.state().settings().working_mode,
+        h4_core::WorkingMode::ELBOW_OUT
+    );
+    assert!((h.state().drawn_theta().unwrap().z - before.z).abs() < 1e-9);
+}
+
+/// The Jacobian section shows J at home, with the spec's entries (0.1418 … 2.025).
+#[test]
+fn the_jacobian_panel_shows_the_spec_entries_at_home() {
+    let mut settings = kinematic();
+    settings.views.jacobian = true;
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(3);
+    h.get_by_label_contains("A·dX/dt = B·dθ/dt");
+    // Row ẋ of J at home: −0.142 −0.142 0.142 0.142 (h4-model.md, Velocity model).
+    assert!(h.query_all_by_label_contains("-0.142").count() >= 2);
+    assert!(h.query_all_by_label_contains("2.025").count() >= 1);
+}
+
+/// The workspace map fills over a few frames and then reports the reachable share.
+#[test]
+fn the_workspace_map_fills_and_reports() {
+    let mut settings = kinematic();
+    settings.views.workspace = true;
+    let mut h = support::harness(H4App::headless(settings));
+    let mut frames = 0;
+    while h
+        .query_by_label_contains("% of this ±0.5 m square is reachable")
+        .is_none()
+    {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 400, "the map never finished");
+    }
+    h.get_by_label_contains("% of this ±0.5 m square is reachable");
+    h.get_by_label_contains("the plate can turn from α = -74");
+}
