@@ -256,7 +256,9 @@ impl H4App {
             self.metrics_panel_ui(ui);
             self.plots_panel_ui(ui);
         } else {
-            self.kinematics_panel_ui(ui, &mut out);
+            let rects = self.kinematics_panel_ui(ui, &mut out);
+            widgets.leg3_mode = rects.leg3_mode;
+            widgets.workspace_toggle = rects.workspace_toggle;
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
@@ -291,6 +293,15 @@ impl H4App {
                 plate,
                 target: self.settings.target,
                 frame_cpu_ms: self.frame_clock.median_ms(),
+                mode: self.settings.mode.name(),
+                working_mode: self.settings.working_mode.index(),
+                theta: self.displayed().map_or([f64::NAN; 4], |d| d.0.to_array()),
+                target_error: self.target_error.is_some(),
+                workspace_outline: if self.settings.views.workspace {
+                    self.workspace.outline().len()
+                } else {
+                    0
+                },
                 widgets,
             },
         );
@@ -304,9 +315,13 @@ impl H4App {
     }
 
     /// The kinematics panel on the right (kinematic mode).
-    fn kinematics_panel_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+    fn kinematics_panel_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        out: &mut Vec<Command>,
+    ) -> ui::KinematicsRects {
         let Some(robot) = self.robot.as_ref() else {
-            return;
+            return ui::KinematicsRects::default();
         };
         let configuration = self
             .displayed()
@@ -316,15 +331,18 @@ impl H4App {
             .default_size(300.0)
             .min_size(260.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    let view = ui::KinematicsView {
-                        configuration: configuration.as_ref(),
-                        workspace: &self.workspace,
-                        target: self.settings.target,
-                    };
-                    ui::kinematics_ui(ui, &mut self.settings, &view, &mut self.map_texture, out);
-                });
-            });
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| {
+                        let view = ui::KinematicsView {
+                            configuration: configuration.as_ref(),
+                            workspace: &self.workspace,
+                            target: self.settings.target,
+                        };
+                        ui::kinematics_ui(ui, &mut self.settings, &view, &mut self.map_texture, out)
+                    })
+                    .inner
+            })
+            .inner
     }
 
     /// Leg numbers beside the motors, over the 3D view.

@@ -16,6 +16,10 @@ pub struct WidgetRects {
     pub reset: Option<Rect>,
     pub target_handle: Option<Rect>,
     pub view3d: Option<Rect>,
+    /// The kinematics panel's "Leg 3" working-mode button.
+    pub leg3_mode: Option<Rect>,
+    /// The kinematics panel's workspace checkbox.
+    pub workspace_toggle: Option<Rect>,
 }
 
 /// What the app reports each line.
@@ -28,6 +32,16 @@ pub struct UiState {
     pub target: PlatePose,
     /// Median CPU time of the app's recent frames (ms).
     pub frame_cpu_ms: Option<f64>,
+    /// Link name of the mode (`kinematic`, `follow`, `adept`).
+    pub mode: &'static str,
+    /// Working mode 0..15.
+    pub working_mode: u8,
+    /// Motor angles drawn (rad).
+    pub theta: [f64; 4],
+    /// Whether the target is refused.
+    pub target_error: bool,
+    /// Segments of the workspace outline drawn in 3D (0 when not shown or not done).
+    pub workspace_outline: usize,
     pub widgets: WidgetRects,
 }
 
@@ -79,6 +93,8 @@ impl Reporter {
             ("reset", w.reset),
             ("target_handle", w.target_handle),
             ("view3d", w.view3d),
+            ("leg3_mode", w.leg3_mode),
+            ("workspace_toggle", w.workspace_toggle),
         ] {
             if let Some(r) = rect {
                 widgets.insert(name.to_owned(), rect_json(r));
@@ -93,6 +109,11 @@ impl Reporter {
             "plot_points": state.plot_points,
             "plate": pose_json(&state.plate),
             "target": pose_json(&state.target),
+            "mode": state.mode,
+            "working_mode": state.working_mode,
+            "theta": state.theta,
+            "target_error": state.target_error,
+            "workspace_outline": state.workspace_outline,
             "widgets": widgets,
         });
         // Absent until a frame has been timed (a null would read as a broken value).

@@ -38,14 +38,24 @@ const LIMIT_COLOUR: Color32 = Color32::from_rgb(150, 80, 200);
 /// Below this margin a singularity is "near" (warning colour and text).
 const NEAR: f64 = 0.15;
 
+/// Screen rectangles of the panel's widgets the browser test clicks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct KinematicsRects {
+    pub leg3_mode: Option<egui::Rect>,
+    pub workspace_toggle: Option<egui::Rect>,
+}
+
 pub fn kinematics_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,
     view: &KinematicsView<'_>,
     map: &mut MapTexture,
     out: &mut Vec<Command>,
-) {
-    working_mode_ui(ui, settings.working_mode, out);
+) -> KinematicsRects {
+    let mut rects = KinematicsRects {
+        leg3_mode: Some(working_mode_ui(ui, settings.working_mode, out)),
+        workspace_toggle: None,
+    };
     ui.separator();
     if let Some(cfg) = view.configuration {
         singularities_ui(ui, cfg);
@@ -64,10 +74,13 @@ pub fn kinematics_ui(
         transmission_ui(ui, cfg, &mut settings.views.ellipsoids);
         ui.separator();
     }
-    workspace_ui(ui, view, &mut settings.views.workspace, map);
+    rects.workspace_toggle = Some(workspace_ui(ui, view, &mut settings.views.workspace, map));
+    rects
 }
 
-fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>) {
+/// Returns the rectangle of leg 3's button.
+fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>) -> egui::Rect {
+    let mut leg3 = egui::Rect::NOTHING;
     ui.heading("Working mode");
     ui.label(format!(
         "Mode {} of 16: each leg's elbow out or in (the two roots of eq. 2).",
@@ -77,13 +90,13 @@ fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>)
         for leg in 0..4 {
             let inward = mode.0[leg] == Branch::ElbowIn;
             let text = format!("Leg {}: {}", leg + 1, if inward { "in" } else { "out" });
-            if ui
-                .selectable_label(inward, text)
-                .on_hover_text(
-                    "Flip this leg's elbow between out (the −√ root of eq. 2) and in (the +√ root)",
-                )
-                .clicked()
-            {
+            let response = ui.selectable_label(inward, text).on_hover_text(
+                "Flip this leg's elbow between out (the −√ root of eq. 2) and in (the +√ root)",
+            );
+            if leg == 2 {
+                leg3 = response.rect;
+            }
+            if response.clicked() {
                 let mut next = mode;
                 next.0[leg] = if inward {
                     Branch::ElbowOut
@@ -112,6 +125,7 @@ fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>)
             }
         }
     });
+    leg3
 }
 
 fn singularities_ui(ui: &mut egui::Ui, cfg: &Configuration) {
@@ -218,17 +232,27 @@ fn workspace_ui(
     view: &KinematicsView<'_>,
     show: &mut bool,
     map: &mut MapTexture,
-) {
-    ui.checkbox(show, "Show the workspace slice through the target")
+) -> egui::Rect {
+    let toggle = ui
+        .checkbox(show, "Show the workspace slice through the target")
         .on_hover_text(
             "Where the plate can be held at the target's height and α, in this working mode",
-        );
-    if !*show {
-        return;
+        )
+        .rect;
+    if *show {
+        if let Some(slice) = view.workspace.slice() {
+            workspace_map_ui(ui, view, slice, map);
+        }
     }
-    let Some(slice) = view.workspace.slice() else {
-        return;
-    };
+    toggle
+}
+
+fn workspace_map_ui(
+    ui: &mut egui::Ui,
+    view: &KinematicsView<'_>,
+    slice: &h4_core::WorkspaceSlice,
+    map: &mut MapTexture,
+) {
     let size = ui.available_width().min(240.0);
     let texture = map_texture(ui.ctx(), view.workspace.revision, slice, map);
     let (rect, _) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::hover());

@@ -11,7 +11,7 @@ mod target_panel;
 pub use about::about_model_ui;
 pub use controls::controls_ui;
 pub use controls::ControlsView;
-pub use kinematics_panel::{kinematics_ui, KinematicsView, MapTexture};
+pub use kinematics_panel::{kinematics_ui, KinematicsRects, KinematicsView, MapTexture};
 pub use metrics_panel::metrics_ui;
 pub use notices::notice_ui;
 pub use notices::notices_ui;

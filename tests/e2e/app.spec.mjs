@@ -18,7 +18,10 @@
 // cycle's start; dragging the target (Adept cycle → follow-target) brings the plate to the
 // target; in kinematic mode (a second page, `#v=1&mode=kinematic`) the plate sits on the dragged
 // target, and a target dragged out of the workspace is refused (the plate stays behind — the
-// same distance check that passes above fails here, so it can fail); no console error.
+// same distance check that passes above fails here, so it can fail); on a third page the
+// workspace overlay, switched on, draws its outline (H4_UI `workspace_outline` > 0 and the 3D
+// view's pixels change), and switching leg 3 to elbow-in turns θ3 by over 1 rad and redraws
+// the robot; no console error.
 //
 // Environment:
 //   H4_E2E_DIST            directory to serve (same as DIST_DIR)
@@ -54,8 +57,15 @@
 //       "pause":  [x, y, w, h],       //   (= egui points when pixels_per_point is the
 //       "reset":  [x, y, w, h],       //   device pixel ratio, the eframe default)
 //       "target_handle": [x, y, w, h], // the draggable target sphere in the 3D view
-//       "view3d": [x, y, w, h]        // the 3D viewport (checked for not being blank)
-//     }
+//       "view3d": [x, y, w, h],       // the 3D viewport (checked for not being blank)
+//       "leg3_mode": [x, y, w, h],    // kinematic mode: leg 3's elbow in/out button
+//       "workspace_toggle": [x, y, w, h] // kinematic mode: the workspace checkbox
+//     },
+//     "mode": "kinematic",            // the mode's link name
+//     "working_mode": 0,              // 0..15, bit i set: leg i+1 elbow-in
+//     "theta": [t1, t2, t3, t4],      // the motor angles drawn (rad)
+//     "target_error": false,          // the target is refused
+//     "workspace_outline": 0,         // segments of the workspace outline drawn (0: not shown)
 //   }
 //
 // A number that is not finite is written as null, and any null or NaN fails the run. Unknown
@@ -830,6 +840,54 @@ async function main() {
       k.assertNoErrors();
       return `target ${pose(before.target)} → ${pose(st.target)}; plate stopped at ${pose(st.plate)}, ` +
         `${mm(gap)} from the target (the follow check's tolerance would be ${mm(tol)})`;
+    });
+
+    // Kinematics teaching views on a third page: the workspace overlay, then a working mode.
+    const w = await newSession('kinematics-views');
+    let wOpen = null;
+    ok.views = await step('kinematic mode: the workspace overlay draws (map done, outline in the 3D view)', async () => {
+      requires({ 'page loads': ok.load });
+      wOpen = await w.open(base, '#v=1&mode=kinematic&ws=0', '07-views-first-frame.png');
+      const before = await w.nextUi();
+      w.checkState(before);
+      assert(before.workspace_outline === 0, `no overlay asked for, yet ${before.workspace_outline} outline segments`);
+      const viewBefore = await w.rectShot(w.widgetRect('view3d', before));
+      await w.click('workspace_toggle', before);
+      const done = await w.waitForUi((u) => u.workspace_outline > 0, {
+        from: w.uiStates.length, what: 'the workspace outline to be drawn (H4_UI workspace_outline > 0)',
+      });
+      await sleep(600);
+      const viewAfter = await w.rectShot(w.widgetRect('view3d', done), '08-workspace-overlay.png');
+      const changed = changedShare(viewBefore, viewAfter);
+      assert(changed > 0.002, `the 3D view changed in only ${(changed * 100).toFixed(2)}% of its pixels`);
+      await w.screenshot('08-workspace-overlay-page.png');
+      w.assertNoErrors();
+      return `first frame after ${(wOpen.ms / 1000).toFixed(1)} s; ${done.workspace_outline} outline segments; ` +
+        `${(changed * 100).toFixed(2)}% of the 3D view changed`;
+    });
+
+    await step('kinematic mode: switching leg 3 to elbow-in redraws the robot', async () => {
+      requires({ 'the workspace overlay': ok.views });
+      const before = await w.nextUi();
+      w.checkState(before);
+      assert(before.working_mode === 0, `working mode ${before.working_mode} at the start, expected 0`);
+      const viewBefore = await w.rectShot(w.widgetRect('view3d', before));
+      await w.click('leg3_mode', before);
+      const after = await w.waitForUi((u) => u.working_mode === 4, {
+        from: w.uiStates.length, what: 'working mode 4 (leg 3 elbow-in) in H4_UI',
+      });
+      await sleep(600);
+      const st = await w.nextUi();
+      w.checkState(st);
+      const turn = Math.abs(st.theta[2] - before.theta[2]);
+      assert(turn > 1.0, `θ3 moved only ${turn.toFixed(3)} rad`);
+      assert(Math.abs(st.theta[0] - before.theta[0]) < 1e-9, 'leg 1 moved too');
+      const viewAfter = await w.rectShot(w.widgetRect('view3d', st), '09-leg3-elbow-in.png');
+      const changed = changedShare(viewBefore, viewAfter);
+      assert(changed > 0.002, `the 3D view changed in only ${(changed * 100).toFixed(2)}% of its pixels`);
+      w.assertNoErrors();
+      return `working mode ${before.working_mode} → ${after.working_mode}; θ3 ${before.theta[2].toFixed(3)} → ` +
+        `${st.theta[2].toFixed(3)} rad; ${(changed * 100).toFixed(2)}% of the 3D view changed`;
     });
 
     await step('no console error, page error, panic or null/NaN during the run', async () => {
