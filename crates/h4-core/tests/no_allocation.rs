@@ -8,7 +8,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use h4_core::{AdeptCycle, ControllerKind, Params, PlateTrajectory, SimConfig, Simulation};
+use h4_core::{
+    AdeptCycle, ControllerKind, DVec3, Params, PlatePose, PlateTrajectory, Robot, SimConfig,
+    Simulation, WorkingMode,
+};
 
 struct Counting;
 
@@ -71,4 +74,23 @@ fn stepping_allocates_nothing() {
             "{controller:?}: {during} allocations in {steps} steps"
         );
     }
+}
+
+/// Listing every assembly mode works in fixed-size arrays: nothing on the heap, whatever θ.
+#[test]
+fn listing_assembly_modes_allocates_nothing() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let pose = PlatePose::new(DVec3::new(0.08, -0.05, -0.48), 0.7);
+    let theta = robot
+        .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+        .unwrap();
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    let listed = robot.assembly_modes(theta).map(|m| m.len());
+    let refused = robot.assembly_modes(theta * f64::NAN).is_err();
+    COUNTING.with(|c| c.set(false));
+    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    assert_eq!(listed, Ok(4));
+    assert!(refused);
+    assert_eq!(during, 0, "{during} allocations");
 }
