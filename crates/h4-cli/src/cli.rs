@@ -50,6 +50,13 @@ pub enum Command {
         t3_deg: f64,
         #[arg(allow_negative_numbers = true)]
         t4_deg: f64,
+        /// List every assembly mode (all plate poses that close the legs), sorted by z, and mark
+        /// the one the robot reaches from home.
+        #[arg(long)]
+        all: bool,
+        /// Print the list as JSON (with --all).
+        #[arg(long, requires = "all")]
+        json: bool,
     },
     /// Run one Adept cycle and report tracking metrics.
     Run(RunArgs),

@@ -61,6 +61,89 @@ fn ik_and_fk_agree_at_home() {
     assert!(stdout(&o).contains("-0.5200"), "{}", stdout(&o));
 }
 
+/// `h4 fk --all --json`: every assembly mode, sorted by z, the working one marked. At home the
+/// spec's four (h4-model.md, "Limits of the reduced model"): the working pose, its twin at
+/// α = 180°, two above the motor plane.
+#[test]
+fn fk_all_lists_every_assembly_mode_sorted_by_z() {
+    let o = h4(&[
+        "fk", "36.3118", "36.3118", "36.3118", "36.3118", "--all", "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("JSON");
+    let list = v.as_array().expect("an array");
+    assert_eq!(list.len(), 4, "{v}");
+    let mut keys: Vec<&str> = list[0]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "alpha_deg",
+            "assembly",
+            "closure_error_m",
+            "position_m",
+            "working"
+        ]
+    );
+    let z: Vec<f64> = list
+        .iter()
+        .map(|s| s["position_m"].as_array().unwrap()[2].as_f64().unwrap())
+        .collect();
+    assert!(z.windows(2).all(|w| w[0] <= w[1]), "not sorted by z: {z:?}");
+    let working: Vec<usize> = (0..4).filter(|&i| list[i]["working"] == true).collect();
+    assert_eq!(working, [0], "{v}");
+    assert!((z[0] + 0.52).abs() < 1e-5, "{z:?}");
+    assert!(z[2] > 0.0 && z[3] > 0.0, "{z:?}");
+    let twin = list[1]["alpha_deg"].as_f64().unwrap();
+    assert!((twin.abs() - 180.0).abs() < 1e-6, "{twin}");
+    assert_eq!(list[1]["assembly"], "across_parallel_singularity");
+    for s in list {
+        let e = s["closure_error_m"].as_f64().unwrap();
+        assert!((0.0..1e-10).contains(&e), "{e}");
+    }
+
+    // Off the symmetric home: the pose IK started from is among them, and it is the working one.
+    let o = h4(&["ik", "0.1", "-0.05", "-0.45", "30", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let theta: Vec<String> = v["theta_deg"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| format!("{:.12}", t.as_f64().unwrap()))
+        .collect();
+    let mut args = vec!["fk"];
+    args.extend(theta.iter().map(String::as_str));
+    args.extend(["--all", "--json"]);
+    let o = h4(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let working: Vec<&serde_json::Value> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["working"] == true)
+        .collect();
+    assert_eq!(working.len(), 1, "{v}");
+    let p = working[0]["position_m"].as_array().unwrap();
+    for (got, want) in p.iter().zip([0.1, -0.05, -0.45]) {
+        assert!((got.as_f64().unwrap() - want).abs() < 1e-9, "{v}");
+    }
+    assert!((working[0]["alpha_deg"].as_f64().unwrap() - 30.0).abs() < 1e-8);
+
+    // The plain-text table: a header and one row per solution, the working one named.
+    let o = h4(&["fk", "36.3118", "36.3118", "36.3118", "36.3118", "--all"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert_eq!(text.lines().count(), 5, "{text}");
+    assert!(text.lines().nth(1).unwrap().contains("working"), "{text}");
+    assert!(!text.contains("-0.000000"), "{text}");
+}
+
 #[test]
 fn bad_input_gives_one_clear_line() {
     assert_one_line_error(&h4(&["ik", "0", "0", "-1.2", "0"]), "leg 1 cannot reach");
@@ -68,6 +151,12 @@ fn bad_input_gives_one_clear_line() {
     assert_one_line_error(&h4(&["run", "--cycle-time", "0"]), "cycle time");
     assert_one_line_error(&h4(&["run", "--kv", "-1"]), "kv");
     assert_one_line_error(&h4(&["fk", "0", "0", "0"]), "T4_DEG");
+    assert_one_line_error(&h4(&["fk", "nan", "0", "0", "0", "--all"]), "not finite");
+    assert_one_line_error(
+        &h4(&["fk", "58", "-53", "30", "-1", "--all", "--json"]),
+        "no plate pose closes all four legs",
+    );
+    assert_one_line_error(&h4(&["fk", "36", "36", "36", "36", "--json"]), "--all");
     assert_one_line_error(
         &h4(&["--params", "/nonexistent/p.json", "params"]),
         "cannot read",

@@ -1,7 +1,9 @@
 //! `h4 ik` and `h4 fk`.
 
 use anyhow::{bail, Context};
-use h4_core::{AssemblySide, DVec3, DVec4, FkSettings, Params, PlatePose, Robot, WorkingMode};
+use h4_core::{
+    AssemblyModes, AssemblySide, DVec3, DVec4, FkSettings, Params, PlatePose, Robot, WorkingMode,
+};
 use serde::Serialize;
 
 use crate::output::print_out;
@@ -73,6 +75,86 @@ pub fn fk(params: Params, theta_deg: [f64; 4]) -> anyhow::Result<()> {
         pose.position.z,
         pose.alpha_rad.to_degrees()
     ))
+}
+
+/// One entry of `h4 fk --all`.
+#[derive(Debug, Serialize)]
+struct FkSolution {
+    position_m: [f64; 3],
+    alpha_deg: f64,
+    closure_error_m: f64,
+    /// The pose the robot reaches continuously from home.
+    working: bool,
+    /// Home, across the parallel singularity (det A of the other sign), or another mode.
+    assembly: AssemblySide,
+}
+
+/// `h4 fk --all`: every assembly mode of the motor angles, sorted by z.
+pub fn fk_all(params: Params, theta_deg: [f64; 4], json: bool) -> anyhow::Result<()> {
+    let robot = Robot::new(params)?;
+    let theta = DVec4::from_array(theta_deg.map(f64::to_radians));
+    let modes = robot
+        .assembly_modes(theta)
+        .context("no forward kinematic solution")?;
+    let list: Vec<FkSolution> = modes
+        .iter()
+        .map(|m| FkSolution {
+            position_m: m.pose.position.to_array(),
+            alpha_deg: m.pose.alpha_rad.to_degrees(),
+            closure_error_m: m.closure_error_m,
+            working: m.is_working(),
+            assembly: m.side,
+        })
+        .collect();
+    if json {
+        return print_out(&serde_json::to_string_pretty(&list)?);
+    }
+    print_out(&solutions_table(&modes))
+}
+
+/// The plain-text table of `h4 fk --all`.
+fn solutions_table(modes: &AssemblyModes) -> String {
+    let mut text = format!(
+        "{:>10} {:>10} {:>10} {:>10} {:>9}  {:<5} note",
+        "x_m", "y_m", "z_m", "alpha_deg", "closure_m", "det_A"
+    );
+    for m in modes {
+        let p = m.pose.position;
+        let note = match m.side {
+            AssemblySide::Home => "working: reached from home",
+            AssemblySide::AcrossParallelSingularity => "across the parallel singularity",
+            AssemblySide::OtherAssemblyMode => "other assembly mode",
+        };
+        text.push_str(&format!(
+            "\n{:>10.6} {:>10.6} {:>10.6} {:>10.4} {:>9.1e}  {:<5} {note}{}",
+            no_minus_zero(p.x, 6),
+            no_minus_zero(p.y, 6),
+            no_minus_zero(p.z, 6),
+            no_minus_zero(m.pose.alpha_rad.to_degrees(), 4),
+            m.closure_error_m,
+            if m.det_a < 0.0 { "-" } else { "+" },
+            if m.near_parallel_singularity {
+                " (near the parallel singularity)"
+            } else {
+                ""
+            }
+        ));
+    }
+    if modes.working_index().is_none() {
+        text.push_str(
+            "\nnone of these is reached from home: following θ from home meets a singularity",
+        );
+    }
+    text
+}
+
+/// 0 for a value that would print as −0 with `decimals` decimals.
+fn no_minus_zero(v: f64, decimals: i32) -> f64 {
+    if v.abs() < 0.5 * 10f64.powi(-decimals) {
+        0.0
+    } else {
+        v
+    }
 }
 
 fn fmt4(v: [f64; 4], decimals: usize) -> String {

@@ -29,7 +29,16 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             t2_deg,
             t3_deg,
             t4_deg,
-        } => kinematics::fk(params, [t1_deg, t2_deg, t3_deg, t4_deg]),
+            all,
+            json,
+        } => {
+            let theta_deg = [t1_deg, t2_deg, t3_deg, t4_deg];
+            if all {
+                kinematics::fk_all(params, theta_deg, json)
+            } else {
+                kinematics::fk(params, theta_deg)
+            }
+        }
         Command::Run(args) => run::run(params, &args),
         Command::Paper { out } => paper::paper(&params, &out),
     }
