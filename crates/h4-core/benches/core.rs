@@ -27,6 +27,10 @@ fn kinematics(c: &mut Criterion) {
     c.bench_function("fk_cold", |b| {
         b.iter(|| robot.forward_kinematics_cold(black_box(theta), &fk))
     });
+    // Every assembly mode (four here), including the cold FK that marks the working one.
+    c.bench_function("fk_all_assembly_modes", |b| {
+        b.iter(|| robot.assembly_modes(black_box(theta)))
+    });
     c.bench_function("jacobian", |b| {
         b.iter(|| {
             robot
