@@ -42,6 +42,13 @@ pub struct H4App {
     /// The workspace slice through the target (kinematic mode, when shown).
     workspace: WorkspaceView,
     map_texture: ui::MapTexture,
+    /// Every assembly mode of the drawn motor angles (when shown), for those angles.
+    assembly: Option<(
+        DVec4,
+        Result<h4_core::AssemblyModes, h4_core::AssemblyError>,
+    )>,
+    /// Which assembly mode is drawn solid (the robot's own when out of range).
+    assembly_pick: usize,
 }
 
 /// Time a frame may spend on the workspace slice.
@@ -104,6 +111,8 @@ impl H4App {
             frame_clock: FrameClock::default(),
             workspace: WorkspaceView::default(),
             map_texture: ui::MapTexture::default(),
+            assembly: None,
+            assembly_pick: 0,
         };
         if app.robot.is_none() {
             app.notices
@@ -202,6 +211,7 @@ impl H4App {
         if self.runner.playing {
             ctx.request_repaint();
         }
+        self.update_assembly_modes();
         if self.settings.mode == Mode::Kinematic && self.settings.views.workspace {
             if let Some(robot) = self.robot.as_ref() {
                 self.workspace.update(
@@ -263,12 +273,6 @@ impl H4App {
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
-                if let Some(err) = &self.runner.error {
-                    let notice =
-                        Notice::error(format!("{}. Press Reset.", sentence(&describe(err))));
-                    ui::notice_ui(ui, &notice, false);
-                }
-                ui::notices_ui(ui, &self.notices, &mut out);
                 let (scene, handles) = self.build_scene();
                 let response =
                     view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
@@ -276,6 +280,7 @@ impl H4App {
                 widgets.target_handle = self.target_rect(&response);
                 self.label_legs(ui, &response);
                 self.handle_view(&response, &mut out);
+                self.notices_over_view(ui, response.rect, &mut out);
             });
         ui::about_model_ui(ui.ctx(), &mut self.show_about);
         for command in out {
@@ -314,6 +319,42 @@ impl H4App {
         Some(robot.configuration(theta, &pose).singularity_measures())
     }
 
+    /// Solves for every assembly mode when the drawn motor angles changed (kinematic mode, when
+    /// shown); the pick goes back to the robot's own pose.
+    fn update_assembly_modes(&mut self) {
+        let wanted = self.settings.mode == Mode::Kinematic && self.settings.views.assembly_modes;
+        let theta = self.displayed().map(|d| d.0);
+        let (Some(robot), Some(theta), true) = (self.robot.as_ref(), theta, wanted) else {
+            self.assembly = None;
+            return;
+        };
+        if self.assembly.as_ref().is_some_and(|(t, _)| *t == theta) {
+            return;
+        }
+        let modes = robot.assembly_modes(theta);
+        self.assembly_pick = modes
+            .as_ref()
+            .ok()
+            .and_then(h4_core::AssemblyModes::working_index)
+            .unwrap_or(0);
+        self.assembly = Some((theta, modes));
+    }
+
+    /// Index of the assembly mode drawn solid.
+    pub fn assembly_pick(&self) -> usize {
+        self.assembly_pick
+    }
+
+    /// How many assembly modes the drawn motor angles have, when they are shown.
+    pub fn assembly_mode_count(&self) -> Option<usize> {
+        self.assembly
+            .as_ref()?
+            .1
+            .as_ref()
+            .ok()
+            .map(h4_core::AssemblyModes::len)
+    }
+
     /// The kinematics panel on the right (kinematic mode).
     fn kinematics_panel_ui(
         &mut self,
@@ -334,6 +375,8 @@ impl H4App {
                 egui::ScrollArea::vertical()
                     .show(ui, |ui| {
                         let view = ui::KinematicsView {
+                            assembly: self.assembly.as_ref().map(|(_, m)| m),
+                            assembly_pick: self.assembly_pick,
                             configuration: configuration.as_ref(),
                             workspace: &self.workspace,
                             target: self.settings.target,
@@ -343,6 +386,24 @@ impl H4App {
                     .inner
             })
             .inner
+    }
+
+    /// Notices float over the top of the 3D view, so they never shrink it.
+    fn notices_over_view(&self, ui: &mut egui::Ui, view: egui::Rect, out: &mut Vec<Command>) {
+        let area = egui::Rect::from_min_size(
+            view.min + egui::vec2(8.0, 8.0),
+            egui::vec2((view.width() - 16.0).min(560.0), view.height() - 16.0),
+        );
+        let mut overlay = ui.new_child(
+            egui::UiBuilder::new()
+                .max_rect(area)
+                .layout(egui::Layout::top_down(egui::Align::Min)),
+        );
+        if let Some(err) = &self.runner.error {
+            let notice = Notice::error(format!("{}. Press Reset.", sentence(&describe(err))));
+            ui::notice_ui(&mut overlay, &notice, false);
+        }
+        ui::notices_ui(&mut overlay, &self.notices, out);
     }
 
     /// Leg numbers beside the motors, over the 3D view.
@@ -474,6 +535,9 @@ impl H4App {
         let mut scene = Scene::default();
         robot_scene::add_floor(&mut scene);
         if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
+            let pose = self
+                .add_assembly_ghosts(&mut scene, robot, theta)
+                .unwrap_or(pose);
             let rod_spacing_m = robot.params().geometry.rod_spacing_m;
             let kinematic = self.settings.mode == Mode::Kinematic;
             let configuration = robot.configuration(theta, &pose);
@@ -523,6 +587,25 @@ impl H4App {
             });
         }
         (scene, handles)
+    }
+
+    /// The assembly modes not picked, as ghosts; returns the picked pose (drawn solid).
+    fn add_assembly_ghosts(
+        &self,
+        scene: &mut Scene,
+        robot: &Robot,
+        theta: DVec4,
+    ) -> Option<PlatePose> {
+        let (_, Ok(modes)) = self.assembly.as_ref()? else {
+            return None;
+        };
+        let ghost = egui::Color32::from_rgb(190, 150, 255);
+        for (i, m) in modes.iter().enumerate() {
+            if i != self.assembly_pick {
+                robot_scene::add_ghost(scene, &robot.points(theta, &m.pose), ghost);
+            }
+        }
+        modes.as_slice().get(self.assembly_pick).map(|m| m.pose)
     }
 
     /// Ellipsoids at the tool and the workspace outline, when shown.
@@ -655,6 +738,7 @@ impl H4App {
                 }
             }
             Command::SetWorkingMode(mode) => self.set_working_mode(mode),
+            Command::PickAssemblyMode(i) => self.assembly_pick = i,
         }
     }
 

@@ -25,4 +25,6 @@ pub enum Command {
     DismissNotice(usize),
     /// Elbow-in or -out per leg changed.
     SetWorkingMode(h4_core::WorkingMode),
+    /// Draw this assembly mode (index into the list for the current motor angles) solid.
+    PickAssemblyMode(usize),
 }

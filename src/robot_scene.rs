@@ -191,6 +191,16 @@ pub fn add_robot(
     );
 }
 
+/// Another assembly mode of the same motor angles: rods and plate as thin lines.
+pub fn add_ghost(scene: &mut Scene, p: &RobotPoints, color: Color32) {
+    for i in 0..4 {
+        scene.segment(f(p.elbows[i]), f(p.attachments[i]), color);
+    }
+    scene.segment(f(p.attachments[0]), f(p.attachments[1]), color);
+    scene.segment(f(p.attachments[2]), f(p.attachments[3]), color);
+    scene.segment(f(p.joints[0]), f(p.joints[1]), color);
+}
+
 /// An ellipsoid as its three principal ellipses, semi-axes `scale`·length along each direction.
 pub fn add_ellipsoid(
     scene: &mut Scene,

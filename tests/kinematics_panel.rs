@@ -78,3 +78,26 @@ fn the_workspace_map_fills_and_reports() {
     h.get_by_label_contains("% of this ±0.5 m square is reachable");
     h.get_by_label_contains("the plate can turn from α = -74");
 }
+
+/// At home the motor angles close on four plate poses; picking the second draws it solid.
+#[test]
+fn the_assembly_mode_picker_lists_four_poses_at_home_and_picks_one() {
+    let mut settings = kinematic();
+    settings.views.assembly_modes = true;
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(3);
+    assert_eq!(h.state().assembly_mode_count(), Some(4));
+    h.get_by_label_contains("4 plate poses close these motor angles");
+    assert_eq!(h.state().assembly_pick(), 0, "the robot's own pose (lowest) first");
+    h.get_by_label_contains("1: z -520 mm, α 0° — the robot's");
+    h.get_by_label_contains("2: z -384 mm, α 180° — across the parallel singularity").click();
+    h.run_steps(2);
+    assert_eq!(h.state().assembly_pick(), 1);
+    // Moving the robot solves again and goes back to its own pose.
+    h.get_by_label("x (mm)").click();
+    h.run_steps(2);
+    h.get_by_label("x (mm)").type_text("40");
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
+    assert_eq!(h.state().assembly_pick(), 0);
+}

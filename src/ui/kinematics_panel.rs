@@ -4,7 +4,10 @@
 
 use egui::{Color32, RichText};
 use glam::DMat4;
-use h4_core::{Branch, Configuration, PlatePose, WorkingMode, WorkspaceCell};
+use h4_core::{
+    AssemblyError, AssemblyModes, AssemblySide, Branch, Configuration, PlatePose, WorkingMode,
+    WorkspaceCell,
+};
 
 use crate::command::Command;
 use crate::robot_scene::margin_colour;
@@ -16,6 +19,10 @@ use crate::workspace_view::WorkspaceView;
 pub struct KinematicsView<'a> {
     /// The configuration drawn now.
     pub configuration: Option<&'a Configuration>,
+    /// Every plate pose that closes the drawn motor angles, when asked for.
+    pub assembly: Option<&'a Result<AssemblyModes, AssemblyError>>,
+    /// Which of them is drawn solid.
+    pub assembly_pick: usize,
     pub workspace: &'a WorkspaceView,
     pub target: PlatePose,
 }
@@ -70,6 +77,8 @@ pub fn kinematics_ui(
         {
             settings.views.jacobian = !settings.views.jacobian;
         }
+        ui.separator();
+        assembly_ui(ui, view, &mut settings.views.assembly_modes, out);
         ui.separator();
         transmission_ui(ui, cfg, &mut settings.views.ellipsoids);
         ui.separator();
@@ -198,6 +207,51 @@ fn jacobian_ui(ui: &mut egui::Ui, cfg: &Configuration) {
         "det A = {:.3e} m⁵   cond(A) = {:.2}",
         m.det_a, m.cond_a
     ));
+}
+
+fn assembly_ui(
+    ui: &mut egui::Ui,
+    view: &KinematicsView<'_>,
+    show: &mut bool,
+    out: &mut Vec<Command>,
+) {
+    ui.checkbox(show, "Show every assembly mode (forward kinematics)")
+        .on_hover_text("All plate poses that close eq. (1) for the motor angles shown: the same θ, different plates. Ghosts in the view; pick one to draw it solid.");
+    if !*show {
+        return;
+    }
+    match view.assembly {
+        Some(Ok(modes)) => {
+            ui.label(format!(
+                "{} plate poses close these motor angles (sorted by height):",
+                modes.len()
+            ));
+            for (i, m) in modes.iter().enumerate() {
+                let p = m.pose.position;
+                let what = match m.side {
+                    AssemblySide::Home => "the robot's: reached from home",
+                    AssemblySide::AcrossParallelSingularity => "across the parallel singularity",
+                    AssemblySide::OtherAssemblyMode => "another assembly mode",
+                };
+                let text = format!(
+                    "{}: z {:.0} mm, α {:.0}° — {what}",
+                    i + 1,
+                    p.z * 1e3,
+                    m.pose.alpha_rad.to_degrees()
+                );
+                if ui
+                    .selectable_label(i == view.assembly_pick, text)
+                    .on_hover_text("Draw this one solid")
+                    .clicked()
+                {
+                    out.push(Command::PickAssemblyMode(i));
+                }
+            }
+            ui.label(RichText::new("Only the one reached from home is where the real robot is; getting to another needs passing a singularity or taking the robot apart.").small().weak());
+        }
+        Some(Err(e)) => warn(ui, &format!("No closure found: {e}.")),
+        None => {}
+    }
 }
 
 fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {

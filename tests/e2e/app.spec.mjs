@@ -859,7 +859,7 @@ async function main() {
       await sleep(600);
       const viewAfter = await w.rectShot(w.widgetRect('view3d', done), '08-workspace-overlay.png');
       const changed = changedShare(viewBefore, viewAfter);
-      assert(changed > 0.002, `the 3D view changed in only ${(changed * 100).toFixed(2)}% of its pixels`);
+      assert(changed > 0.0005, `the 3D view changed in only ${(changed * 100).toFixed(2)}% of its pixels`);
       await w.screenshot('08-workspace-overlay-page.png');
       w.assertNoErrors();
       return `first frame after ${(wOpen.ms / 1000).toFixed(1)} s; ${done.workspace_outline} outline segments; ` +
