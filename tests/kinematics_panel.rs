@@ -88,9 +88,14 @@ fn the_assembly_mode_picker_lists_four_poses_at_home_and_picks_one() {
     h.run_steps(3);
     assert_eq!(h.state().assembly_mode_count(), Some(4));
     h.get_by_label_contains("4 plate poses close these motor angles");
-    assert_eq!(h.state().assembly_pick(), 0, "the robot's own pose (lowest) first");
+    assert_eq!(
+        h.state().assembly_pick(),
+        0,
+        "the robot's own pose (lowest) first"
+    );
     h.get_by_label_contains("1: z -520 mm, α 0° — the robot's");
-    h.get_by_label_contains("2: z -384 mm, α 180° — across the parallel singularity").click();
+    h.get_by_label_contains("2: z -384 mm, α 180° — across the parallel singularity")
+        .click();
     h.run_steps(2);
     assert_eq!(h.state().assembly_pick(), 1);
     // Moving the robot solves again and goes back to its own pose.

@@ -141,8 +141,16 @@ impl Robot {
             }
         }
         let rods = self.rod_segments(cfg);
+        // Each rod lies `spacing/2` from its pair's centre line B_i C_i, so two pairs whose
+        // centre lines are farther apart than that twice plus the clearance cannot touch.
+        let centre = |i: usize| (cfg.elbows[i], cfg.elbows[i] + cfg.rods[i]);
         for i in 0..4 {
             for j in (i + 1)..4 {
+                let ((a0, a1), (b0, b1)) = (centre(i), centre(j));
+                let apart = segment_distance(a0, a1, b0, b1) - g.rod_spacing_m;
+                if apart > g.rod_diameter_m {
+                    continue;
+                }
                 let distance = pairwise_min(&rods[i], &rods[j]);
                 let gap_m = distance - g.rod_diameter_m;
                 if gap_m < 0.0 {
@@ -158,6 +166,10 @@ impl Robot {
         for (leg, pair) in rods.iter().enumerate() {
             let bar = 1 - cfg.leg_joint[leg];
             let (b0, b1) = bars[bar];
+            let (c0, c1) = centre(leg);
+            if segment_distance(c0, c1, b0, b1) - 0.5 * g.rod_spacing_m > clearance {
+                continue;
+            }
             let distance = pair
                 .iter()
                 .map(|&(r0, r1)| segment_distance(r0, r1, b0, b1))
