@@ -10,6 +10,7 @@ mod error;
 mod export;
 mod frame_clock;
 mod history;
+mod lessons;
 mod link;
 mod presets;
 mod robot_scene;
@@ -21,6 +22,10 @@ pub mod view3d;
 
 pub use app::H4App;
 pub use error::{ExportError, TargetError};
+pub use lessons::{
+    clamp_progress, lesson_step, next_step, previous_step, Lesson, LessonState, LessonStep,
+    LessonTask, TaskStatus, LESSONS,
+};
 pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;
