@@ -367,6 +367,7 @@ impl H4App {
         let configuration = self
             .displayed()
             .map(|(theta, pose)| robot.configuration(theta, &pose));
+        let assembly_mode_count = self.assembly_mode_count();
         egui::Panel::right("kinematics")
             .resizable(true)
             .default_size(300.0)
@@ -374,6 +375,17 @@ impl H4App {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical()
                     .show(ui, |ui| {
+                        if let Some(progress) = self.settings.lesson {
+                            let state =
+                                configuration.as_ref().map(|c| crate::lessons::LessonState {
+                                    robot,
+                                    configuration: c,
+                                    settings: &self.settings,
+                                    assembly_mode_count,
+                                });
+                            ui::learn_ui(ui, progress, state.as_ref(), out);
+                            ui.separator();
+                        }
                         let view = ui::KinematicsView {
                             assembly: self.assembly.as_ref().map(|(_, m)| m),
                             assembly_pick: self.assembly_pick,
@@ -435,6 +447,21 @@ impl H4App {
                 ui.separator();
                 if ui.button("Reset view").clicked() {
                     self.settings.camera.reset();
+                }
+                let learning = self.settings.lesson.is_some();
+                if ui
+                    .selectable_label(learning, "Learn")
+                    .on_hover_text(
+                        "Short guided lessons on the H4's kinematics, with tasks the app checks",
+                    )
+                    .clicked()
+                {
+                    let open = if learning {
+                        None
+                    } else {
+                        Some(h4_sim_first_lesson())
+                    };
+                    self.commands.push(Command::OpenLesson(open));
                 }
                 if ui
                     .button("About the model")
@@ -739,6 +766,7 @@ impl H4App {
             }
             Command::SetWorkingMode(mode) => self.set_working_mode(mode),
             Command::PickAssemblyMode(i) => self.assembly_pick = i,
+            Command::OpenLesson(progress) => self.open_lesson(progress),
         }
     }
 
@@ -787,6 +815,22 @@ impl H4App {
         if send && mode == Mode::FollowTarget && self.target_error.is_none() {
             self.issue_move();
         }
+    }
+
+    /// Goes to a lesson step and sets its scene up (mode, target, working mode, camera, views),
+    /// or closes the lesson and leaves the scene as it is.
+    fn open_lesson(&mut self, progress: Option<crate::settings::LessonProgress>) {
+        self.settings.lesson = progress.and_then(crate::lessons::clamp_progress);
+        let Some((_, step)) = self.settings.lesson.and_then(crate::lessons::lesson_step) else {
+            return;
+        };
+        (step.setup)(&mut self.settings);
+        self.kinematic = self
+            .robot
+            .as_ref()
+            .and_then(|r| KinematicState::new(r, self.settings.target, self.settings.working_mode));
+        self.runner.rebuild(&self.settings, None);
+        self.refresh_target();
     }
 
     /// Switches elbow-in/out per leg, and says what a real robot would have to do.
@@ -855,6 +899,11 @@ impl eframe::App for H4App {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.settings);
     }
+}
+
+/// Where "Learn" starts: the first step of the first lesson.
+fn h4_sim_first_lesson() -> crate::settings::LessonProgress {
+    crate::settings::LessonProgress { lesson: 0, step: 0 }
 }
 
 /// `text` with its first letter capitalised, as the start of a sentence.

@@ -25,6 +25,8 @@ pub enum Command {
     DismissNotice(usize),
     /// Elbow-in or -out per leg changed.
     SetWorkingMode(h4_core::WorkingMode),
+    /// Go to this lesson step (setting its scene up), or close the lesson.
+    OpenLesson(Option<crate::settings::LessonProgress>),
     /// Draw this assembly mode (index into the list for the current motor angles) solid.
     PickAssemblyMode(usize),
 }

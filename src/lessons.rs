@@ -123,7 +123,7 @@ const SERIAL_MARGIN_BELOW: f64 = 0.5;
 /// ...and at least this much below every other leg's.
 const SERIAL_MARGIN_GAP: f64 = 0.05;
 /// Lesson 5: the scale-invariant cond(A) above this.
-const COND_ABOVE: f64 = 10.0;
+const COND_ABOVE: f64 = 5.0;
 /// Lesson 6: the plate turned at least this far (°).
 const SLICE_TURN_DEG: f64 = 60.0;
 
@@ -490,7 +490,7 @@ pub const LESSONS: &[Lesson] = &[
                 task: Some(LessonTask {
                     prompt: "Switch leg 3 to elbow in.",
                     hint: "Use the working-mode buttons: leg 3, elbow in.",
-                    success: "The app refuses: at home eq. 2 has an answer, but the arm cannot turn there. Wherever the robot can go from home, a mode with any leg elbow in breaks a stop: this H4 works elbow out only.",
+                    success: "Leg 3 swings to the other root of eq. 2, beyond its stops: the app draws it and says so. Everywhere the robot can reach, elbow-in breaks a stop: this H4 works elbow out.",
                     check: check_leg_3_elbow_in,
                 }),
             },
@@ -553,8 +553,8 @@ pub const LESSONS: &[Lesson] = &[
                 text: "A parallel singularity is where det A = 0: the rods no longer fix the plate, which could move with the motors locked. For this plate it lies at α ≈ ±90°, 90.5° at the centre. cond(A), with its turn column divided by d = 0.07 m, tells how close: 1.67 at home, 4.76 at 60°, 14.5 at 80°.",
                 setup: home_plate_jacobian_ellipsoids,
                 task: Some(LessonTask {
-                    prompt: "Turn the plate until cond(A) exceeds 10.",
-                    hint: "Scroll on the target; at the centre cond(A) passes 10 near 75.4°.",
+                    prompt: "Turn the plate until cond(A) exceeds 5.",
+                    hint: "Scroll on the target; at the centre cond(A) passes 5 near 61.3°, before the rods meet the plate.",
                     success: "Close to α = 90° a small motor motion can move the plate a lot, and holding the plate against some loads takes large motor torques.",
                     check: check_cond_high,
                 }),
@@ -765,7 +765,7 @@ mod tests {
         Witness {
             lesson: 4,
             step: 2,
-            apply: |s| set_target(s, pose(0.0, 0.0, -0.52, 78.0)),
+            apply: |s| set_target(s, pose(0.0, 0.0, -0.52, 68.0)),
             by_pose: true,
         },
         Witness {
@@ -1257,8 +1257,8 @@ mod tests {
             ("14.5", fmt(cond(80.0), 1)),
             ("90.5", fmt(parallel, 1)),
             (
-                "75.4",
-                fmt(bisect(70.0, 80.0, &|a| cond(a) < COND_ABOVE), 1),
+                "61.3",
+                fmt(bisect(55.0, 74.0, &|a| cond(a) < COND_ABOVE), 1),
             ),
             ("74.4", fmt(alpha_range.1.to_degrees(), 1)),
             ("180", fmt(twin.alpha_rad.to_degrees(), 0)),
@@ -1281,7 +1281,7 @@ mod tests {
             ("60", fmt(LOW_ARM_DEG, 0)),
             ("60", fmt(SLICE_TURN_DEG, 0)),
             ("0.5", fmt(SERIAL_MARGIN_BELOW, 1)),
-            ("10", fmt(COND_ABOVE, 0)),
+            ("5", fmt(COND_ABOVE, 0)),
             ("80", fmt(80.0, 0)),
             ("70", fmt(70.0, 0)),
         ]

@@ -31,6 +31,7 @@ pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;
 pub use settings::Settings;
+pub use settings::{KinematicsViews, LessonProgress};
 pub use settings::{
     TargetBounds, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
     TARGET_BOUNDS,

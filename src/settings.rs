@@ -194,6 +194,7 @@ impl Settings {
             self.gains = d.gains;
         }
         self.target = TARGET_BOUNDS.clamp(self.target, d.target);
+        self.lesson = self.lesson.and_then(crate::lessons::clamp_progress);
         self
     }
 }

@@ -106,3 +106,29 @@ fn the_assembly_mode_picker_lists_four_poses_at_home_and_picks_one() {
     h.run_steps(3);
     assert_eq!(h.state().assembly_pick(), 0);
 }
+
+/// Lesson 3's task ("switch leg 3 to elbow-in") is checked live: not done at the start, then
+/// "Correct!" once the student flips the leg.
+#[test]
+fn a_lesson_task_turns_correct_when_the_student_does_it() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(2);
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings().mode, Mode::Kinematic, "the lesson set the scene up");
+    h.get_by_label_contains("step 1 of");
+    // On to lesson 3, step 2 (lessons of 2 and 3 steps before it): the working-modes task.
+    for _ in 0..6 {
+        match h.query_by_label("Next >") {
+            Some(next) => next.click(),
+            None => h.get_by_label("Next lesson >").click(),
+        }
+        h.run_steps(3);
+    }
+    h.get_by_label_contains("Working modes · step 2 of");
+    h.get_by_label_contains("Task: Switch leg 3 to elbow in.");
+    assert!(h.query_by_label_contains("Correct!").is_none());
+    h.get_by_label("Leg 3: out").click();
+    h.run_steps(3);
+    h.get_by_label_contains("Correct!");
+}

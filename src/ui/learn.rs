@@ -26,18 +26,30 @@ pub fn learn_ui(
             ui.set_width(ui.available_width());
             ui.horizontal(|ui| {
                 lesson_picker(ui, progress, out);
-                if ui.small_button("Close").on_hover_text("Leave the lesson; the scene stays").clicked() {
+                if ui
+                    .small_button("Close")
+                    .on_hover_text("Leave the lesson; the scene stays")
+                    .clicked()
+                {
                     out.push(Command::OpenLesson(None));
                 }
             });
             ui.label(
-                RichText::new(format!("{} · step {} of {}", lesson.title, progress.step + 1, lesson.steps.len()))
-                    .strong(),
+                RichText::new(format!(
+                    "{} · step {} of {}",
+                    lesson.title,
+                    progress.step + 1,
+                    lesson.steps.len()
+                ))
+                .strong(),
             );
             ui.add(egui::Label::new(RichText::new(step.text).size(15.0)).wrap());
             if let Some(task) = &step.task {
                 ui.add_space(4.0);
-                ui.add(egui::Label::new(RichText::new(format!("Task: {}", task.prompt)).strong()).wrap());
+                ui.add(
+                    egui::Label::new(RichText::new(format!("Task: {}", task.prompt)).strong())
+                        .wrap(),
+                );
                 match state.map(|s| (task.check)(s)) {
                     Some(TaskStatus::Correct) => {
                         ui.colored_label(GREEN, format!("Correct! {}", task.success));
@@ -54,15 +66,29 @@ pub fn learn_ui(
             }
             ui.horizontal(|ui| {
                 let back = lessons::previous_step(progress);
-                if ui.add_enabled(back.is_some(), egui::Button::new("< Back")).clicked() {
+                if ui
+                    .add_enabled(back.is_some(), egui::Button::new("< Back"))
+                    .clicked()
+                {
                     out.push(Command::OpenLesson(back));
                 }
                 let next = lessons::next_step(progress).or_else(|| first_of(progress.lesson + 1));
-                let label = if lessons::next_step(progress).is_some() { "Next >" } else { "Next lesson >" };
-                if ui.add_enabled(next.is_some(), egui::Button::new(label)).clicked() {
+                let label = if lessons::next_step(progress).is_some() {
+                    "Next >"
+                } else {
+                    "Next lesson >"
+                };
+                if ui
+                    .add_enabled(next.is_some(), egui::Button::new(label))
+                    .clicked()
+                {
                     out.push(Command::OpenLesson(next));
                 }
-                if ui.button("Set the scene again").on_hover_text("Put the camera, target and views back as this step starts").clicked() {
+                if ui
+                    .button("Set the scene again")
+                    .on_hover_text("Put the camera, target and views back as this step starts")
+                    .clicked()
+                {
                     out.push(Command::OpenLesson(Some(progress)));
                 }
             });

@@ -3,6 +3,7 @@
 mod about;
 mod controls;
 mod kinematics_panel;
+mod learn;
 mod metrics_panel;
 mod notices;
 mod plots;
@@ -12,6 +13,7 @@ pub use about::about_model_ui;
 pub use controls::controls_ui;
 pub use controls::ControlsView;
 pub use kinematics_panel::{kinematics_ui, KinematicsRects, KinematicsView, MapTexture};
+pub use learn::learn_ui;
 pub use metrics_panel::metrics_ui;
 pub use notices::notice_ui;
 pub use notices::notices_ui;
