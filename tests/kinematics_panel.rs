@@ -115,7 +115,11 @@ fn a_lesson_task_turns_correct_when_the_student_does_it() {
     h.run_steps(2);
     h.get_by_label("Learn").click();
     h.run_steps(3);
-    assert_eq!(h.state().settings().mode, Mode::Kinematic, "the lesson set the scene up");
+    assert_eq!(
+        h.state().settings().mode,
+        Mode::Kinematic,
+        "the lesson set the scene up"
+    );
     h.get_by_label_contains("step 1 of");
     // On to lesson 3, step 2 (lessons of 2 and 3 steps before it): the working-modes task.
     for _ in 0..6 {

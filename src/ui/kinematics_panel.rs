@@ -162,8 +162,7 @@ fn singularities_ui(ui: &mut egui::Ui, cfg: &Configuration) {
     if parallel < NEAR {
         warn(ui, "Near the parallel singularity (det A near 0, around α = ±90°): the plate could move with the motors locked, and the torques to hold it grow without bound.");
     }
-    let p = cfg.pose;
-    if p.position.y.abs() < 0.005 && p.alpha_rad.abs() < 1f64.to_radians() {
+    if m.near_plate_roll {
         ui.label(RichText::new("On y = 0 with α = 0 a real plate could also roll about the D1–D2 line: a constraint singularity of the full plate that this model (translating lateral bars) cannot show.").small().weak());
     }
 }

@@ -49,6 +49,7 @@ pub use kinematics::WorkspaceSlice;
 pub use kinematics::MAX_ASSEMBLY_MODES;
 pub use kinematics::{Semiaxis, Transmission};
 pub use kinematics::{SlicePlane, WorkspaceError, MAX_SLICE_CELLS};
+pub use kinematics::{PLATE_ROLL_BAND_M, PLATE_ROLL_BAND_RAD};
 pub use model_limits::{model_limits_text, ModelLimit, MODEL_LIMITS};
 pub use params::Friction;
 pub use params::Geometry;

@@ -88,3 +88,24 @@ fn force_axes_balance_the_motor_torques_by_virtual_work() {
         }
     }
 }
+
+/// The plate-roll note of the reduced model applies on y = 0 at α = 0 (the Adept path), not
+/// off that plane or with the plate turned.
+#[test]
+fn the_plate_roll_note_holds_on_the_adept_plane_only() {
+    let robot = Robot::new(Params::default()).unwrap();
+    let at = |y: f64, alpha_deg: f64| {
+        let pose = PlatePose::new(h4_core::DVec3::new(0.1, y, -0.5), alpha_deg.to_radians());
+        let theta = robot
+            .inverse_kinematics(&pose, h4_core::WorkingMode::ELBOW_OUT)
+            .unwrap();
+        robot
+            .configuration(theta, &pose)
+            .singularity_measures()
+            .near_plate_roll
+    };
+    assert!(at(0.0, 0.0));
+    assert!(at(0.004, 0.3));
+    assert!(!at(0.02, 0.0));
+    assert!(!at(0.0, 5.0));
+}

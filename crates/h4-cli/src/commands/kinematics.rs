@@ -17,6 +17,8 @@ struct IkAnswer {
     /// Scale-invariant cond(A) (rotation column divided by d) and its inverse, 0..1.
     cond_a: f64,
     parallel_margin: f64,
+    /// On y = 0 at α = 0, where a real articulated plate could roll (h4-model.md).
+    near_plate_roll: bool,
     /// Whether the robot can get to the pose from home (see [`AssemblySide`]).
     assembly: AssemblySide,
     /// Physical limits the pose breaks (empty when none).
@@ -74,6 +76,7 @@ pub fn ik(params: Params, pose: [f64; 4], mode: u8, json: bool) -> anyhow::Resul
         // Infinite exactly at the parallel singularity: said as a large finite number.
         cond_a: m.cond_a.min(f64::MAX),
         parallel_margin: m.parallel_margin(),
+        near_plate_roll: m.near_plate_roll,
         assembly: robot.assembly_side(theta, &pose),
         limits,
         transmission,

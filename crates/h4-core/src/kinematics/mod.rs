@@ -18,6 +18,6 @@ pub use fk::{FkError, FkSettings};
 pub use ik::{Branch, IkError, WorkingMode};
 pub use limits::LimitViolation;
 pub use robot::{Leg, Robot, RobotPoints};
-pub use singularity::SingularityMeasures;
+pub use singularity::{SingularityMeasures, PLATE_ROLL_BAND_M, PLATE_ROLL_BAND_RAD};
 pub use transmission::{Semiaxis, Transmission};
 pub use workspace::{SlicePlane, WorkspaceCell, WorkspaceError, WorkspaceSlice, MAX_SLICE_CELLS};

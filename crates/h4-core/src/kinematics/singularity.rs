@@ -19,7 +19,16 @@ pub struct SingularityMeasures {
     /// any unit of length or for a robot scaled up or down (1.5 at home, ∞ at the parallel
     /// singularity). Raw cond(A) would be 24 in metres and 70 in millimetres at home.
     pub cond_a: f64,
+    /// The plate is where a real, fully articulated plate has its own constraint singularity
+    /// (h4-model.md, "Limits of the reduced model"): on the plane y = 0 with α = 0 (within
+    /// [`PLATE_ROLL_BAND_M`] and [`PLATE_ROLL_BAND_RAD`]) the central bar could roll about the
+    /// D1–D2 line. This model's translating lateral bars cannot show it.
+    pub near_plate_roll: bool,
 }
+
+/// How close to y = 0 (m) and α = 0 (rad) the plate-roll note applies.
+pub const PLATE_ROLL_BAND_M: f64 = 0.005;
+pub const PLATE_ROLL_BAND_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 impl SingularityMeasures {
     /// 1 / cond: 1 when the plate moves equally easily in every direction, 0 at the parallel
@@ -64,6 +73,8 @@ impl Configuration {
             serial_margin: self.serial_margins(),
             det_a: self.a.determinant(),
             cond_a: linalg::condition_number(&self.scaled_a()),
+            near_plate_roll: self.pose.position.y.abs() < PLATE_ROLL_BAND_M
+                && self.pose.alpha_rad.abs() < PLATE_ROLL_BAND_RAD,
         }
     }
 }
