@@ -184,6 +184,10 @@ impl H4App {
         self.poll_copy();
         let mut widgets = WidgetRects::default();
         let mut out = core::mem::take(&mut self.commands);
+        // The panels are not filled: the frame is cleared to their colour instead (see
+        // `clear_color`). A software rasteriser (SwiftShader) spends about as long on each pixel
+        // egui fills as on a whole clear, and the panels cover most of the window.
+        ui.visuals_mut().panel_fill = egui::Color32::TRANSPARENT;
         self.top_bar_ui(ui);
         self.status_bar_ui(ui);
         egui::Panel::left("controls")
@@ -601,6 +605,11 @@ impl eframe::App for H4App {
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         self.ui_contents(ui);
+    }
+
+    /// The panels' colour, which they do not paint themselves (see [`H4App::ui_contents`]).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
