@@ -11,6 +11,7 @@ fn main() -> eframe::Result {
             .with_inner_size([1280.0, 800.0])
             .with_min_inner_size([640.0, 400.0]),
         renderer: eframe::Renderer::Wgpu,
+        depth_buffer: h4_sim::view3d::EGUI_DEPTH_BITS,
         ..Default::default()
     };
     eframe::run_native(
@@ -50,7 +51,10 @@ fn main() {
         let started = runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                eframe::WebOptions {
+                    depth_buffer: h4_sim::view3d::EGUI_DEPTH_BITS,
+                    ..Default::default()
+                },
                 Box::new(|cc| Ok(Box::new(h4_sim::H4App::new(cc)))),
             )
             .await;

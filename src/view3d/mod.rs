@@ -21,6 +21,11 @@ use pipeline::{FrameInput, Renderer3d};
 /// Background of the view (sRGB).
 const BACKGROUND: egui::Color32 = egui::Color32::from_rgb(38, 42, 48);
 
+/// Depth buffer bits of egui's own render pass, to set in eframe's native and web options. Where
+/// the view draws without MSAA (software rasterisers) it draws straight into that pass and
+/// depth-tests there; egui itself neither tests nor writes depth.
+pub const EGUI_DEPTH_BITS: u8 = 24;
+
 /// Creates the GPU resources once and stores them in the renderer's callback resources.
 /// Returns the MSAA sample count in use.
 pub fn install(render_state: &egui_wgpu::RenderState) -> u32 {
@@ -28,6 +33,7 @@ pub fn install(render_state: &egui_wgpu::RenderState) -> u32 {
         &render_state.device,
         &render_state.adapter,
         render_state.target_format,
+        egui_wgpu::depth_format_from_bits(EGUI_DEPTH_BITS, 0),
     );
     let samples = renderer.sample_count();
     render_state

@@ -1,9 +1,12 @@
 //! GPU side of the 3D view: pipelines and buffers created once and kept in egui-wgpu's callback
 //! resources; each frame only the uniforms and the instance/line data are uploaded.
 //!
-//! The scene is drawn into its own multisampled colour + depth target during `prepare`, then
-//! copied into egui's render pass during `paint`. That keeps depth testing independent of how
-//! eframe configured its own pass (no depth buffer, no MSAA by default).
+//! Two ways to the screen, chosen once from the adapter:
+//! - with MSAA (a GPU), the scene is drawn into its own multisampled colour + depth target during
+//!   `prepare`, then copied into egui's render pass during `paint`;
+//! - without (a software rasteriser), the scene is drawn straight into egui's render pass during
+//!   `paint`, its depth buffer (see [`super::EGUI_DEPTH_BITS`]) cleared by eframe each frame:
+//!   no offscreen clear and no full-view copy, which on SwiftShader cost more than the scene.
 
 use bytemuck::{Pod, Zeroable};
 use egui_wgpu::wgpu;
@@ -35,6 +38,8 @@ struct FrameUniform {
     clip_from_base: [[f32; 4]; 4],
     eye: [f32; 4],
     light_dir: [f32; 4],
+    /// Linear RGB, drawn behind the scene when it goes straight into egui's pass.
+    background: [f32; 4],
 }
 
 #[derive(Debug)]
@@ -121,6 +126,23 @@ struct Target {
     blit_bind_group: wgpu::BindGroup,
 }
 
+/// Where the scene is drawn.
+#[derive(Debug)]
+#[allow(clippy::large_enum_variant)] // one value per renderer, made once
+enum Output {
+    /// Into its own (multisampled) target, then copied into egui's pass.
+    Offscreen {
+        blit_pipeline: wgpu::RenderPipeline,
+        blit_layout: wgpu::BindGroupLayout,
+        sampler: wgpu::Sampler,
+        target: Option<Target>,
+    },
+    /// Into egui's pass, over a background the view paints itself.
+    Direct {
+        background_pipeline: wgpu::RenderPipeline,
+    },
+}
+
 /// Byte ranges of this frame's instance groups inside the instance buffer.
 #[derive(Clone, Copy, Debug, Default)]
 struct Draws {
@@ -135,17 +157,16 @@ struct Draws {
 pub struct Renderer3d {
     solid_pipeline: wgpu::RenderPipeline,
     line_pipeline: wgpu::RenderPipeline,
-    blit_pipeline: wgpu::RenderPipeline,
+    output: Output,
     uniform_buffer: wgpu::Buffer,
     uniform_bind_group: wgpu::BindGroup,
-    blit_layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
     sphere: GpuMesh,
     cylinder: GpuMesh,
     cube: GpuMesh,
     instances: GrowingBuffer,
     lines: GrowingBuffer,
-    target: Option<Target>,
+    /// What `prepare` uploaded for this frame.
+    draws: Draws,
     sample_count: u32,
 }
 
@@ -190,19 +211,36 @@ fn is_software(adapter: &wgpu::Adapter) -> bool {
 }
 
 impl Renderer3d {
-    /// Builds pipelines and static meshes. `target_format` is egui's framebuffer format.
+    /// Builds pipelines and static meshes. `target_format` and `egui_depth` are the colour and
+    /// depth formats of egui's render pass (which has one sample).
     pub fn new(
         device: &wgpu::Device,
         adapter: &wgpu::Adapter,
         target_format: wgpu::TextureFormat,
+        egui_depth: Option<wgpu::TextureFormat>,
     ) -> Self {
         let sample_count = if !is_software(adapter) && supports_msaa(adapter, WANTED_SAMPLES) {
             WANTED_SAMPLES
         } else {
             1
         };
+        // Without MSAA the offscreen target would only add a clear and a copy of the whole view.
+        let direct_depth = egui_depth.filter(|_| sample_count == 1);
+        let (color_format, depth_format) = match direct_depth {
+            Some(depth) => (target_format, depth),
+            None => (COLOR_FORMAT, DEPTH_FORMAT),
+        };
+        // Lighting is done in linear space; a non-sRGB target (egui's preference) stores gamma.
+        let constants: &[(&str, f64)] = if color_format.is_srgb() {
+            &[]
+        } else {
+            &[("ENCODE_GAMMA", 1.0)]
+        };
+        let compilation_options = wgpu::PipelineCompilationOptions {
+            constants,
+            ..Default::default()
+        };
         let scene_shader = device.create_shader_module(wgpu::include_wgsl!("scene.wgsl"));
-        let blit_shader = device.create_shader_module(wgpu::include_wgsl!("blit.wgsl"));
 
         let uniform_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("view3d_uniform_layout"),
@@ -238,7 +276,7 @@ impl Renderer3d {
         });
 
         let depth_stencil = Some(wgpu::DepthStencilState {
-            format: DEPTH_FORMAT,
+            format: depth_format,
             depth_write_enabled: Some(true),
             depth_compare: Some(wgpu::CompareFunction::Less),
             stencil: wgpu::StencilState::default(),
@@ -269,9 +307,9 @@ impl Renderer3d {
             fragment: Some(wgpu::FragmentState {
                 module: &scene_shader,
                 entry_point: Some("fs_solid"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                compilation_options: compilation_options.clone(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
+                    format: color_format,
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
@@ -299,7 +337,7 @@ impl Renderer3d {
                 topology: wgpu::PrimitiveTopology::LineList,
                 ..Default::default()
             },
-            depth_stencil: depth_stencil.map(|d| wgpu::DepthStencilState {
+            depth_stencil: depth_stencil.clone().map(|d| wgpu::DepthStencilState {
                 depth_write_enabled: Some(false),
                 depth_compare: Some(wgpu::CompareFunction::LessEqual),
                 ..d
@@ -308,9 +346,9 @@ impl Renderer3d {
             fragment: Some(wgpu::FragmentState {
                 module: &scene_shader,
                 entry_point: Some("fs_line"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
+                compilation_options: compilation_options.clone(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
+                    format: color_format,
                     blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
@@ -319,85 +357,53 @@ impl Renderer3d {
             cache: None,
         });
 
-        let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("view3d_blit_layout"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
+        let output = match direct_depth {
+            Some(depth) => Output::Direct {
+                background_pipeline: device.create_render_pipeline(
+                    &wgpu::RenderPipelineDescriptor {
+                        label: Some("view3d_background"),
+                        layout: Some(&scene_layout),
+                        vertex: wgpu::VertexState {
+                            module: &scene_shader,
+                            entry_point: Some("vs_background"),
+                            compilation_options: wgpu::PipelineCompilationOptions::default(),
+                            buffers: &[],
+                        },
+                        primitive: wgpu::PrimitiveState::default(),
+                        depth_stencil: Some(depth_ignored(depth)),
+                        multisample: wgpu::MultisampleState::default(),
+                        fragment: Some(wgpu::FragmentState {
+                            module: &scene_shader,
+                            entry_point: Some("fs_background"),
+                            compilation_options,
+                            targets: &[Some(wgpu::ColorTargetState {
+                                format: target_format,
+                                blend: None,
+                                write_mask: wgpu::ColorWrites::ALL,
+                            })],
+                        }),
+                        multiview_mask: None,
+                        cache: None,
                     },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("view3d_blit_pipeline_layout"),
-            bind_group_layouts: &[Some(&blit_layout)],
-            immediate_size: 0,
-        });
-        let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("view3d_blit"),
-            layout: Some(&blit_pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &blit_shader,
-                entry_point: Some("vs_blit"),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                buffers: &[],
+                ),
             },
-            primitive: wgpu::PrimitiveState::default(),
-            // Must match egui's own pass: eframe's defaults, one sample and no depth buffer.
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &blit_shader,
-                entry_point: Some(if target_format.is_srgb() {
-                    "fs_blit_linear"
-                } else {
-                    "fs_blit_gamma"
-                }),
-                compilation_options: wgpu::PipelineCompilationOptions::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("view3d_blit_sampler"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
+            None => offscreen_output(device, target_format, egui_depth),
+        };
 
         let instance_size = size_of::<SolidInstance>() as u64;
         let line_size = size_of::<LineVertex>() as u64;
         Self {
             solid_pipeline,
             line_pipeline,
-            blit_pipeline,
+            output,
             uniform_buffer,
             uniform_bind_group,
-            blit_layout,
-            sampler,
             sphere: GpuMesh::new(device, "view3d_sphere", &mesh::unit_sphere(12, 24)),
             cylinder: GpuMesh::new(device, "view3d_cylinder", &mesh::unit_cylinder(24)),
             cube: GpuMesh::new(device, "view3d_cube", &mesh::unit_cube()),
             instances: GrowingBuffer::new(device, "view3d_instances", 256 * instance_size),
             lines: GrowingBuffer::new(device, "view3d_lines", 4096 * line_size),
-            target: None,
+            draws: Draws::default(),
             sample_count,
         }
     }
@@ -407,69 +413,7 @@ impl Renderer3d {
         self.sample_count
     }
 
-    fn ensure_target(&mut self, device: &wgpu::Device, size_px: [u32; 2]) {
-        if self.target.as_ref().is_some_and(|t| t.size_px == size_px) {
-            return;
-        }
-        let size = wgpu::Extent3d {
-            width: size_px[0],
-            height: size_px[1],
-            depth_or_array_layers: 1,
-        };
-        let texture = |label: &str, format, samples, usage| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-                .create_view(&wgpu::TextureViewDescriptor::default())
-        };
-        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let resolved = texture(
-            "view3d_color",
-            COLOR_FORMAT,
-            1,
-            attachment | wgpu::TextureUsages::TEXTURE_BINDING,
-        );
-        let msaa = (self.sample_count > 1).then(|| {
-            texture(
-                "view3d_color_msaa",
-                COLOR_FORMAT,
-                self.sample_count,
-                attachment,
-            )
-        });
-        let depth = texture("view3d_depth", DEPTH_FORMAT, self.sample_count, attachment);
-        let blit_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("view3d_blit_bind_group"),
-            layout: &self.blit_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&resolved),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
-                },
-            ],
-        });
-        self.target = Some(Target {
-            size_px,
-            msaa,
-            resolved,
-            depth,
-            blit_bind_group,
-        });
-    }
-
-    /// Uploads this frame's data and renders the scene into the offscreen target.
+    /// Uploads this frame's data and, drawing offscreen, renders the scene into the target.
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
@@ -477,15 +421,13 @@ impl Renderer3d {
         encoder: &mut wgpu::CommandEncoder,
         input: &FrameInput,
     ) {
-        let max_side = device.limits().max_texture_dimension_2d;
-        let size_px = input.size_px.map(|s| s.clamp(1, max_side));
-        self.ensure_target(device, size_px);
-
         let light_dir = Vec3::new(0.45, -0.35, 0.82).normalize();
+        let [r, g, b] = input.background;
         let uniform = FrameUniform {
             clip_from_base: input.clip_from_base.to_cols_array_2d(),
             eye: input.eye.extend(1.0).to_array(),
             light_dir: light_dir.extend(0.0).to_array(),
+            background: [r, g, b, 1.0],
         };
         queue.write_buffer(&self.uniform_buffer, 0, bytemuck::bytes_of(&uniform));
 
@@ -498,7 +440,7 @@ impl Renderer3d {
             all.extend_from_slice(items);
             (start, items.len() as u32)
         };
-        let draws = Draws {
+        self.draws = Draws {
             spheres: group(&batch.spheres),
             cylinders: group(&batch.cylinders),
             cubes: group(&batch.cubes),
@@ -509,48 +451,75 @@ impl Renderer3d {
         self.lines
             .write(device, queue, bytemuck::cast_slice(&batch.lines));
 
-        let Some(target) = &self.target else {
+        let Output::Offscreen {
+            blit_layout,
+            sampler,
+            target,
+            ..
+        } = &mut self.output
+        else {
             return;
         };
-        let [r, g, b] = input.background;
+        let max_side = device.limits().max_texture_dimension_2d;
+        let size_px = input.size_px.map(|s| s.clamp(1, max_side));
+        if target.as_ref().is_none_or(|t| t.size_px != size_px) {
+            *target = Some(Target::new(
+                device,
+                blit_layout,
+                sampler,
+                size_px,
+                self.sample_count,
+            ));
+        }
+        let Some(target) = target.as_ref() else {
+            return;
+        };
         let (view, resolve_target) = match &target.msaa {
             Some(msaa) => (msaa, Some(&target.resolved)),
             None => (&target.resolved, None),
         };
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("view3d_scene_pass"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view,
-                depth_slice: None,
-                resolve_target,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: f64::from(r),
-                        g: f64::from(g),
-                        b: f64::from(b),
-                        a: 1.0,
-                    }),
-                    store: if resolve_target.is_some() {
-                        wgpu::StoreOp::Discard
-                    } else {
-                        wgpu::StoreOp::Store
+        let mut pass = encoder
+            .begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("view3d_scene_pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: f64::from(r),
+                            g: f64::from(g),
+                            b: f64::from(b),
+                            a: 1.0,
+                        }),
+                        store: if resolve_target.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
                     },
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &target.depth,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &target.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
                 }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        pass.set_bind_group(0, &self.uniform_bind_group, &[]);
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            })
+            .forget_lifetime();
+        self.draw_scene(&mut pass);
+    }
 
+    /// Solids, then lines (the pass's viewport is the view).
+    fn draw_scene(&self, pass: &mut wgpu::RenderPass<'static>) {
+        let draws = self.draws;
+        let stride = size_of::<SolidInstance>() as u64;
+        pass.set_bind_group(0, &self.uniform_bind_group, &[]);
         pass.set_pipeline(&self.solid_pipeline);
         for (mesh, (offset, count)) in [
             (&self.sphere, draws.spheres),
@@ -580,13 +549,177 @@ impl Renderer3d {
         }
     }
 
-    /// Copies the rendered image into egui's pass (its viewport is the widget's rect).
+    /// Puts the view into egui's pass (its viewport is the widget's rect): the offscreen image,
+    /// or the background and the scene themselves.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'static>) {
-        let Some(target) = &self.target else {
-            return;
+        match &self.output {
+            Output::Offscreen {
+                blit_pipeline,
+                target: Some(target),
+                ..
+            } => {
+                pass.set_pipeline(blit_pipeline);
+                pass.set_bind_group(0, &target.blit_bind_group, &[]);
+                pass.draw(0..3, 0..1);
+            }
+            Output::Offscreen { target: None, .. } => {}
+            Output::Direct {
+                background_pipeline,
+            } => {
+                pass.set_bind_group(0, &self.uniform_bind_group, &[]);
+                pass.set_pipeline(background_pipeline);
+                pass.draw(0..3, 0..1);
+                self.draw_scene(pass);
+            }
+        }
+    }
+}
+
+/// Depth state of a pipeline drawn in egui's pass that must neither test nor write depth.
+fn depth_ignored(format: wgpu::TextureFormat) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format,
+        depth_write_enabled: Some(false),
+        depth_compare: Some(wgpu::CompareFunction::Always),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+/// The offscreen output: the pipeline copying the image into egui's pass, and what it binds.
+fn offscreen_output(
+    device: &wgpu::Device,
+    target_format: wgpu::TextureFormat,
+    egui_depth: Option<wgpu::TextureFormat>,
+) -> Output {
+    let blit_shader = device.create_shader_module(wgpu::include_wgsl!("blit.wgsl"));
+    let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("view3d_blit_layout"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("view3d_blit_pipeline_layout"),
+        bind_group_layouts: &[Some(&blit_layout)],
+        immediate_size: 0,
+    });
+    let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("view3d_blit"),
+        layout: Some(&blit_pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &blit_shader,
+            entry_point: Some("vs_blit"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        // Must match egui's own pass: one sample, and its depth buffer if it has one.
+        depth_stencil: egui_depth.map(depth_ignored),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &blit_shader,
+            entry_point: Some(if target_format.is_srgb() {
+                "fs_blit_linear"
+            } else {
+                "fs_blit_gamma"
+            }),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: target_format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("view3d_blit_sampler"),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    Output::Offscreen {
+        blit_pipeline,
+        blit_layout,
+        sampler,
+        target: None,
+    }
+}
+
+impl Target {
+    fn new(
+        device: &wgpu::Device,
+        blit_layout: &wgpu::BindGroupLayout,
+        sampler: &wgpu::Sampler,
+        size_px: [u32; 2],
+        sample_count: u32,
+    ) -> Self {
+        let size = wgpu::Extent3d {
+            width: size_px[0],
+            height: size_px[1],
+            depth_or_array_layers: 1,
         };
-        pass.set_pipeline(&self.blit_pipeline);
-        pass.set_bind_group(0, &target.blit_bind_group, &[]);
-        pass.draw(0..3, 0..1);
+        let texture = |label: &str, format, samples, usage| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let resolved = texture(
+            "view3d_color",
+            COLOR_FORMAT,
+            1,
+            attachment | wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let msaa = (sample_count > 1)
+            .then(|| texture("view3d_color_msaa", COLOR_FORMAT, sample_count, attachment));
+        let depth = texture("view3d_depth", DEPTH_FORMAT, sample_count, attachment);
+        let blit_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("view3d_blit_bind_group"),
+            layout: blit_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&resolved),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                },
+            ],
+        });
+        Self {
+            size_px,
+            msaa,
+            resolved,
+            depth,
+            blit_bind_group,
+        }
     }
 }

@@ -6,9 +6,24 @@ struct Frame {
     eye: vec4<f32>,
     // Direction towards the key light, base frame, unit length.
     light_dir: vec4<f32>,
+    // Linear RGB behind the scene (drawn only when the scene goes straight into egui's pass).
+    background: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> frame: Frame;
+
+// Set when the colour target stores gamma-encoded values (not sRGB): the shading is linear.
+override ENCODE_GAMMA: bool = false;
+
+fn encoded(linear: vec3<f32>) -> vec3<f32> {
+    if !ENCODE_GAMMA {
+        return linear;
+    }
+    let cutoff = linear < vec3<f32>(0.0031308);
+    let lower = linear * 12.92;
+    let higher = 1.055 * pow(linear, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(higher, lower, cutoff);
+}
 
 struct SolidIn {
     @location(0) position: vec3<f32>,
@@ -55,7 +70,7 @@ fn fs_solid(in: SolidOut) -> @location(0) vec4<f32> {
     let specular = pow(max(dot(n, half_v), 0.0), 48.0) * 0.35;
     let base = in.color.rgb;
     let lit = base * (sky + vec3<f32>(diffuse)) + vec3<f32>(specular);
-    return vec4<f32>(lit, 1.0);
+    return vec4<f32>(encoded(lit), 1.0);
 }
 
 struct LineIn {
@@ -78,5 +93,19 @@ fn vs_line(v: LineIn) -> LineOut {
 
 @fragment
 fn fs_line(in: LineOut) -> @location(0) vec4<f32> {
-    return in.color;
+    // Premultiplied: encode the straight colour, then multiply again.
+    let a = max(in.color.a, 1e-6);
+    return vec4<f32>(encoded(in.color.rgb / a) * in.color.a, in.color.a);
+}
+
+// One triangle covering the viewport (the view's rect), at the far plane.
+@vertex
+fn vs_background(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 1.0, 1.0);
+}
+
+@fragment
+fn fs_background() -> @location(0) vec4<f32> {
+    return vec4<f32>(encoded(frame.background.rgb), 1.0);
 }
