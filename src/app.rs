@@ -45,10 +45,7 @@ impl H4App {
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         // Dark panels frame the dark 3D view better than the light default.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
-        let stored = cc
-            .storage
-            .and_then(|s| eframe::get_value::<Settings>(s, eframe::APP_KEY))
-            .unwrap_or_default();
+        let stored = cc.storage.and_then(Settings::load).unwrap_or_default();
         let link = page_link();
         let mut app = Self::from_link(stored, link.as_deref());
         if link.is_some_and(|l| !l.trim_start_matches('#').is_empty()) {
@@ -604,7 +601,7 @@ impl eframe::App for H4App {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, eframe::APP_KEY, &self.settings);
+        self.settings.store(storage);
     }
 }
 
