@@ -69,11 +69,31 @@ for comp in rustfmt clippy; do
   fi
 done
 
+# --- how the two cargo-installed tools are built --------------------------------------------
+# They are built once per machine and then run for seconds per build, so they are built for a
+# short build rather than for speed: opt-level 1, no LTO, 16 codegen units, no debug info
+# (trunk's own release profile asks for fat LTO and one codegen unit). Both build into one
+# target dir, so what they share is built once; it is removed afterwards. BENCHMARKS.md has the
+# times (and wasm-bindgen's run time on the app) for this and for cargo's defaults.
+tools_target=""
+tool_install() {
+  if [ -z "$tools_target" ]; then
+    tools_target="$(mktemp -d "${TMPDIR:-/tmp}/h4-tools-build.XXXXXX")"
+    trap 'rm -rf "$tools_target"' EXIT
+  fi
+  CARGO_TARGET_DIR="$tools_target" \
+    CARGO_PROFILE_RELEASE_OPT_LEVEL=1 \
+    CARGO_PROFILE_RELEASE_LTO=false \
+    CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
+    CARGO_PROFILE_RELEASE_DEBUG=false \
+    cargo install "$@"
+}
+
 # --- trunk --------------------------------------------------------------------------------
 have_trunk="$(trunk --version 2>/dev/null || true)"
 if [ "$have_trunk" != "trunk $TRUNK_VERSION" ]; then
-  log "installing trunk $TRUNK_VERSION (found: ${have_trunk:-none}); takes about 8 minutes"
-  cargo install --locked trunk --version "$TRUNK_VERSION"
+  log "installing trunk $TRUNK_VERSION (found: ${have_trunk:-none}); takes several minutes"
+  tool_install --locked trunk --version "$TRUNK_VERSION"
   installed+=("trunk $TRUNK_VERSION")
 fi
 
@@ -82,8 +102,8 @@ WB_VERSION="$(awk '$0 == "name = \"wasm-bindgen\"" { getline; gsub(/version = |"
 [ -n "$WB_VERSION" ] || die "no wasm-bindgen package in Cargo.lock"
 have_wb="$(wasm-bindgen --version 2>/dev/null || true)"
 if [ "$have_wb" != "wasm-bindgen $WB_VERSION" ]; then
-  log "installing wasm-bindgen-cli $WB_VERSION (found: ${have_wb:-none}); takes about 3 minutes"
-  cargo install wasm-bindgen-cli --version "$WB_VERSION"
+  log "installing wasm-bindgen-cli $WB_VERSION (found: ${have_wb:-none}); takes a few minutes"
+  tool_install wasm-bindgen-cli --version "$WB_VERSION"
   installed+=("wasm-bindgen-cli $WB_VERSION")
 fi
 
