@@ -37,7 +37,9 @@ fn typed_unreachable_target_is_reported() {
 }
 
 /// A pose past α = 90° has motor angles, but the robot would have to pass the parallel
-/// singularity to get there: the app refuses it and the robot stays where it was.
+/// singularity to get there, and on the way its rods run into each other (they meet the other
+/// lateral bar from α = 74.4° at the centre): the app refuses it naming the collision, and the
+/// robot stays where it was.
 #[test]
 fn a_target_across_the_parallel_singularity_is_refused() {
     let mut settings = Settings {
@@ -46,14 +48,31 @@ fn a_target_across_the_parallel_singularity_is_refused() {
     };
     settings.target.alpha_rad = 95_f64.to_radians();
     settings.target.position.z = -0.5;
+    let robot = h4_core::Robot::new(h4_core::Params::default()).unwrap();
+    let theta = robot
+        .inverse_kinematics(&settings.target, h4_core::WorkingMode::ELBOW_OUT)
+        .unwrap();
+    assert_eq!(
+        robot.assembly_side(theta, &settings.target),
+        h4_core::AssemblySide::AcrossParallelSingularity
+    );
     let mut h = support::harness(H4App::headless(settings));
     h.run_steps(2);
     let app = h.state();
-    assert_eq!(
-        app.target_error(),
-        Some(&h4_sim::TargetError::Assembly(
-            h4_core::AssemblySide::AcrossParallelSingularity
-        ))
+    assert!(
+        matches!(
+            app.target_error(),
+            Some(h4_sim::TargetError::Unreachable(
+                h4_core::ReferenceError::Limit(h4_core::LimitViolation::RodsCollide { .. })
+            ))
+        ),
+        "{:?}",
+        app.target_error()
     );
-    h.get_by_label_contains("across the parallel singularity");
+    assert!(
+        app.drawn_theta()
+            .is_some_and(|t| (t - theta).abs().max_element() > 0.1),
+        "the robot went there"
+    );
+    h.get_by_label_contains("would pass through each other");
 }
