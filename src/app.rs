@@ -87,7 +87,9 @@ impl H4App {
 
     /// An app without a GPU (the 3D view shows a note): for tests and headless use.
     pub fn headless(settings: Settings) -> Self {
-        let settings = settings.sanitized();
+        let mut settings = settings.sanitized();
+        // A stored lesson that no longer exists is dropped, a stale step pulled back.
+        settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);
         let robot = Robot::new(Params::default()).ok();
         let kinematic = robot
             .as_ref()

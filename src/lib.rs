@@ -16,6 +16,7 @@ mod presets;
 mod robot_scene;
 mod runner;
 mod settings;
+mod stored_settings;
 mod target;
 mod ui;
 pub mod view3d;

@@ -1,4 +1,5 @@
-//! Settings that persist across reloads (eframe storage) and travel in links: one serde struct.
+//! Settings that persist across reloads (eframe storage, `stored_settings.rs`) and travel in
+//! links: one serde struct.
 
 use core::ops::RangeInclusive;
 
@@ -181,28 +182,6 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// The settings kept in eframe's storage (localStorage on the web), if there are any that
-    /// parse. JSON rather than eframe's RON helpers: the web build has no RON (Cargo.toml).
-    /// Settings stored as RON by an older build do not parse and give way to the defaults once.
-    pub fn load(storage: &dyn eframe::Storage) -> Option<Self> {
-        let text = storage.get_string(eframe::APP_KEY)?;
-        match serde_json::from_str(&text) {
-            Ok(settings) => Some(settings),
-            Err(err) => {
-                log::warn!("stored settings ignored: {err}");
-                None
-            }
-        }
-    }
-
-    /// Writes the settings to eframe's storage, as JSON.
-    pub fn store(&self, storage: &mut dyn eframe::Storage) {
-        match serde_json::to_string(self) {
-            Ok(text) => storage.set_string(eframe::APP_KEY, text),
-            Err(err) => log::warn!("settings not stored: {err}"),
-        }
-    }
-
     /// Pulls out-of-range or non-finite values back to something usable (old storage, edits).
     pub fn sanitized(mut self) -> Self {
         let d = Self::default();
@@ -216,56 +195,6 @@ impl Settings {
             self.gains = d.gains;
         }
         self.target = TARGET_BOUNDS.clamp(self.target, d.target);
-        self.lesson = self.lesson.and_then(crate::lessons::clamp_progress);
         self
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use eframe::Storage as _;
-
-    use super::*;
-
-    /// eframe's storage reduced to a map, as localStorage is on the web.
-    #[derive(Debug, Default)]
-    struct MemoryStorage(std::collections::BTreeMap<String, String>);
-
-    impl eframe::Storage for MemoryStorage {
-        fn get_string(&self, key: &str) -> Option<String> {
-            self.0.get(key).cloned()
-        }
-        fn set_string(&mut self, key: &str, value: String) {
-            self.0.insert(key.to_owned(), value);
-        }
-        fn remove_string(&mut self, key: &str) {
-            self.0.remove(key);
-        }
-        fn flush(&mut self) {}
-    }
-
-    #[test]
-    fn stored_settings_load_back() {
-        let mut storage = MemoryStorage::default();
-        assert_eq!(Settings::load(&storage), None);
-        let settings = Settings {
-            controller: ControllerKind::PdFeedForward,
-            cycle_time_s: 0.49,
-            looping: false,
-            ..Settings::default()
-        };
-        settings.store(&mut storage);
-        assert_eq!(Settings::load(&storage), Some(settings));
-    }
-
-    #[test]
-    fn unreadable_storage_gives_no_settings() {
-        let mut storage = MemoryStorage::default();
-        // What eframe's RON helpers wrote before the settings were stored as JSON.
-        storage.set_string(
-            eframe::APP_KEY,
-            "(mode: Kinematic, looping: false)".to_owned(),
-        );
-        assert_eq!(Settings::load(&storage), None);
     }
 }
