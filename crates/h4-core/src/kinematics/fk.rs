@@ -113,9 +113,6 @@ impl Robot {
         nearby: &Configuration,
         settings: &FkSettings,
     ) -> Result<Configuration, FkError> {
-        if !theta.is_finite() || !guess.is_finite() {
-            return Err(FkError::NonFinite);
-        }
         self.chord_solve(&self.arm_points(theta), guess, nearby, settings)
     }
 
@@ -129,9 +126,6 @@ impl Robot {
         nearby: &Configuration,
         settings: &FkSettings,
     ) -> Result<Configuration, FkError> {
-        if !theta.is_finite() || !guess.is_finite() {
-            return Err(FkError::NonFinite);
-        }
         let arms = ArmPoints::of(nearby)
             .turned(self, theta)
             .unwrap_or_else(|| self.arm_points(theta));
@@ -146,6 +140,9 @@ impl Robot {
         nearby: &Configuration,
         settings: &FkSettings,
     ) -> Result<Configuration, FkError> {
+        if !arms.theta.is_finite() || !guess.is_finite() {
+            return Err(FkError::NonFinite);
+        }
         let Ok(a_inv) = nearby.a_inverse() else {
             return self.forward_configuration(arms.theta, guess, settings);
         };
