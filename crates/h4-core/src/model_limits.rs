@@ -36,7 +36,7 @@ pub const MODEL_LIMITS: [ModelLimit; 7] = [
     },
     ModelLimit {
         title: "Singularities",
-        explanation: "At α ≈ ±90° the plate meets the parallel singularity: there the motors can no longer hold the plate in every direction (the matrix A of A·Ẋ = B·θ̇ cannot be inverted). Motor angles exist for a pose past it, but the robot would have to pass through the singularity to get there, so such targets are refused.",
+        explanation: "At α ≈ ±90° the plate meets the parallel singularity: there the motors can no longer hold the plate in every direction (the matrix A of A·dX/dt = B·dθ/dt cannot be inverted). Motor angles exist for a pose past it, but the robot would have to pass through the singularity to get there, so such targets are refused.",
     },
 ];
 

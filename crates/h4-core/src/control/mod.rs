@@ -1,8 +1,13 @@
 //! The motor driver's velocity servo and the three controllers of the paper (§5.2).
 
 mod gains;
+mod stability;
 
 pub use gains::Gains;
+pub use stability::{
+    axis_loop_stability, sampled_loop_stability, sampled_loop_stability_at, InstabilityCause,
+    LoopStability, LoopVerdict, StabilityError, MARGINAL_RINGING_RATIO,
+};
 
 use glam::DVec4;
 

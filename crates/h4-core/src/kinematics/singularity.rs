@@ -16,7 +16,7 @@ pub struct SingularityMeasures {
     pub det_a: f64,
     /// 2-norm condition number of A with its rotation column divided by the plate's lever d
     /// (`geometry.joint_offset_m`), so every column is in metres: dimensionless and the same in
-    /// any unit of length or for a robot scaled up or down (1.5 at home, ∞ at the parallel
+    /// any unit of length or for a robot scaled up or down (1.67 at home, ∞ at the parallel
     /// singularity). Raw cond(A) would be 24 in metres and 70 in millimetres at home.
     pub cond_a: f64,
     /// The plate is where a real, fully articulated plate has its own constraint singularity

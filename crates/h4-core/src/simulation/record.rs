@@ -67,4 +67,96 @@ sat1,sat2,sat3,sat4,closure_error_m";
         fields.push(format!("{:.3e}", self.closure_error_m));
         fields.join(",")
     }
+
+    /// One CSV line matching [`Self::CSV_HEADER`], each number to `digits` significant digits
+    /// (1 to 17), written as a plain decimal where that reads well (1e-4 ≤ |x| < 1e6) — for a
+    /// person opening the file in a spreadsheet; [`Self::csv_row`] keeps every digit that
+    /// matters for comparing runs.
+    pub fn csv_row_readable(&self, digits: usize) -> String {
+        let digits = digits.clamp(1, 17);
+        let mut out = significant(self.t_s, digits.max(7));
+        let vecs = [
+            self.theta,
+            self.theta_d,
+            self.joint_error(),
+            self.theta_dot,
+            self.torque,
+            self.torque_d,
+            self.pose.to_vec4(),
+            self.pose_d.to_vec4(),
+        ];
+        for x in vecs.iter().flat_map(|v| v.to_array()) {
+            out.push(',');
+            out.push_str(&significant(x, digits));
+        }
+        for s in self.saturated {
+            out.push_str(if s { ",1" } else { ",0" });
+        }
+        out.push(',');
+        out.push_str(&significant(self.closure_error_m, 3));
+        out
+    }
+}
+
+/// `x` to `digits` significant digits: plain where 1e-4 ≤ |x| < 1e6 (trailing zeros dropped),
+/// else in e-notation; a non-finite value as "nan"/"inf" (never written by a run that ran).
+fn significant(x: f64, digits: usize) -> String {
+    if x == 0.0 {
+        return "0".to_owned();
+    }
+    if !x.is_finite() {
+        return format!("{x}").to_lowercase();
+    }
+    let exponent = x.abs().log10().floor() as i32;
+    if !(-4..6).contains(&exponent) {
+        return format!("{x:.*e}", digits - 1);
+    }
+    let decimals = usize::try_from(digits as i32 - 1 - exponent).unwrap_or(0);
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits_read_well() {
+        assert_eq!(significant(0.000_547_361_2, 6), "0.000547361");
+        assert_eq!(significant(-4.981_234_5, 6), "-4.98123");
+        assert_eq!(significant(-0.52, 6), "-0.52");
+        assert_eq!(significant(1.5e-9, 3), "1.50e-9");
+        assert_eq!(significant(0.0, 6), "0");
+        assert_eq!(significant(123_456.7, 6), "123457");
+        assert_eq!(significant(f64::NAN, 6), "nan");
+    }
+
+    #[test]
+    fn readable_row_has_every_column() {
+        let r = StepRecord {
+            t_s: 0.001,
+            theta: DVec4::splat(0.1),
+            theta_dot: DVec4::ZERO,
+            theta_d: DVec4::splat(0.1),
+            theta_dot_d: DVec4::ZERO,
+            torque: DVec4::splat(-1.25),
+            torque_d: DVec4::ZERO,
+            command: DVec4::ZERO,
+            pose: PlatePose::default(),
+            pose_d: PlatePose::default(),
+            saturated: [true, false, false, false],
+            over_speed: [false; 4],
+            closure_error_m: 1e-13,
+        };
+        let row = r.csv_row_readable(6);
+        let columns = StepRecord::CSV_HEADER.split(',').count();
+        assert_eq!(row.split(',').count(), columns, "{row}");
+        assert_eq!(row.split(',').count(), r.csv_row().split(',').count());
+        assert!(row.starts_with("0.001,0.1,"), "{row}");
+        assert!(row.contains(",-1.25,"), "{row}");
+    }
 }
