@@ -29,4 +29,18 @@ pub enum Command {
     OpenLesson(Option<crate::settings::LessonProgress>),
     /// Draw this assembly mode (index into the list for the current motor angles) solid.
     PickAssemblyMode(usize),
+    /// Play when paused, pause when playing (the Space key).
+    TogglePlay,
+    /// Enter or leave presentation mode.
+    TogglePresentation,
+    /// Open or close the help window.
+    ToggleHelp,
+    /// Open the help window on this control's entry and point at the control.
+    ShowControl(crate::help::Control),
+    /// Gains, controller and scenario back to the paper's defaults.
+    RestoreDefaults,
+    /// Make text and widgets bigger (+1), smaller (−1), or back to normal (0).
+    Zoom(i8),
+    /// Open or close the window comparing the paper's four runs' torques (Fig. 13).
+    ToggleFig13,
 }

@@ -5,11 +5,13 @@
 use egui::Rect;
 use h4_core::PlatePose;
 
+use crate::settings::PlotKind;
+
 /// Seconds between state lines.
 const PERIOD_S: f64 = 0.25;
 
-/// Rectangles of the widgets a test needs this frame (egui points = CSS pixels).
-#[derive(Clone, Copy, Debug, Default)]
+/// Rectangles of the widgets a test needs this frame (egui points; reported in CSS px).
+#[derive(Clone, Debug, Default)]
 pub struct WidgetRects {
     pub play: Option<Rect>,
     pub pause: Option<Rect>,
@@ -20,10 +22,14 @@ pub struct WidgetRects {
     pub leg3_mode: Option<Rect>,
     /// The kinematics panel's workspace checkbox.
     pub workspace_toggle: Option<Rect>,
+    /// The left panel's target section (heading to its last line).
+    pub target_panel: Option<Rect>,
+    /// Each plot drawn, as `plot_<name>`.
+    pub plots: Vec<(PlotKind, Rect)>,
 }
 
 /// What the app reports each line.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct UiState {
     pub sim_time_s: f64,
     pub playing: bool,
@@ -42,6 +48,8 @@ pub struct UiState {
     pub target_error: bool,
     /// Segments of the workspace outline drawn in 3D (0 when not shown or not done).
     pub workspace_outline: usize,
+    /// Presentation mode is on.
+    pub presentation: bool,
     pub widgets: WidgetRects,
 }
 
@@ -53,8 +61,14 @@ pub struct Reporter {
     last_report_s: f64,
 }
 
-fn rect_json(r: Rect) -> serde_json::Value {
-    serde_json::json!([r.min.x, r.min.y, r.width(), r.height()])
+/// `[x, y, w, h]` in CSS px: egui points times the zoom factor (text size, presentation).
+fn rect_json(r: Rect, zoom: f32) -> serde_json::Value {
+    serde_json::json!([
+        r.min.x * zoom,
+        r.min.y * zoom,
+        r.width() * zoom,
+        r.height() * zoom
+    ])
 }
 
 /// `[x, y, z, alpha]`; a coordinate that is not finite is written as `null` (serde_json's way),
@@ -86,6 +100,7 @@ impl Reporter {
         }
         self.last_report_s = now;
         let w = &state.widgets;
+        let zoom = ctx.zoom_factor();
         let mut widgets = serde_json::Map::new();
         for (name, rect) in [
             ("play", w.play),
@@ -95,10 +110,14 @@ impl Reporter {
             ("view3d", w.view3d),
             ("leg3_mode", w.leg3_mode),
             ("workspace_toggle", w.workspace_toggle),
+            ("target_panel", w.target_panel),
         ] {
             if let Some(r) = rect {
-                widgets.insert(name.to_owned(), rect_json(r));
+                widgets.insert(name.to_owned(), rect_json(r, zoom));
             }
+        }
+        for (kind, rect) in &w.plots {
+            widgets.insert(format!("plot_{}", kind.name()), rect_json(*rect, zoom));
         }
         let mut json = serde_json::json!({
             "v": 1,
@@ -114,6 +133,9 @@ impl Reporter {
             "theta": state.theta,
             "target_error": state.target_error,
             "workspace_outline": state.workspace_outline,
+            "presentation": state.presentation,
+            "screen": [ctx.content_rect().width(), ctx.content_rect().height()],
+            "zoom": ctx.zoom_factor(),
             "widgets": widgets,
         });
         // Absent until a frame has been timed (a null would read as a broken value).

@@ -7,13 +7,24 @@ use crate::error::ExportError;
 use crate::runner::params_and_config;
 use crate::settings::Settings;
 
-/// CSV of the recorded steps, with the core's header.
-pub fn run_csv(records: &[StepRecord]) -> String {
-    let mut out = String::with_capacity(64 + records.len() * 400);
+/// Significant digits of the numbers in the run CSV: finer than the model's accuracy, short
+/// enough to read.
+const CSV_DIGITS: usize = 6;
+
+/// CSV of the recorded steps, with the core's header: one row per `interval_s` of simulated
+/// time (the records are 1 ms apart, so a shorter interval keeps them all).
+pub fn run_csv(records: &[StepRecord], interval_s: f64) -> String {
+    let mut out = String::with_capacity(64 + records.len().min(100_000) * 240);
     out.push_str(StepRecord::CSV_HEADER);
     out.push('\n');
+    let mut next_t_s = f64::NEG_INFINITY;
     for r in records {
-        out.push_str(&r.csv_row());
+        if r.t_s < next_t_s {
+            continue;
+        }
+        // A little slack, so rows 1 ms apart are not skipped for rounding.
+        next_t_s = r.t_s + interval_s * 0.999;
+        out.push_str(&r.csv_row_readable(CSV_DIGITS));
         out.push('\n');
     }
     out
@@ -88,9 +99,23 @@ mod tests {
     }
 
     #[test]
-    fn csv_has_header_and_one_line_per_record() {
-        let csv = run_csv(&[]);
+    fn csv_has_header_and_one_row_per_interval() {
+        let csv = run_csv(&[], 1e-3);
         assert_eq!(csv.lines().count(), 1);
         assert!(csv.starts_with("t_s,"));
+        let mut runner = crate::runner::Runner::default();
+        let settings = Settings::default();
+        runner.rebuild(&settings, None);
+        runner.single_step(&settings);
+        let records = runner.records();
+        assert!(records.len() >= 9, "{} records in 10 ms", records.len());
+        let every_ms = run_csv(records, 1e-3);
+        assert_eq!(every_ms.lines().count(), 1 + records.len());
+        let every_5_ms = run_csv(records, 5e-3);
+        assert_eq!(every_5_ms.lines().count(), 1 + records.len().div_ceil(5));
+        // Six significant digits: the first motor angle, not 0.9703000000e0-style noise.
+        let row = every_ms.lines().nth(1).unwrap_or_default();
+        let theta1 = row.split(',').nth(1).unwrap_or_default();
+        assert!(theta1.len() <= 9, "{row}");
     }
 }

@@ -68,6 +68,53 @@ impl Series {
     }
 }
 
+/// The plate's path in the x–z plane (the paper's panel d): desired points and the error,
+/// in mm, with their times; bounded like [`Series`].
+#[derive(Clone, Debug, Default)]
+pub struct PathTrace {
+    t_s: Vec<f64>,
+    desired_mm: Vec<PlotPoint>,
+    /// Desired minus actual (x, z).
+    error_mm: Vec<[f64; 2]>,
+}
+
+impl PathTrace {
+    fn push(&mut self, t_s: f64, desired_mm: [f64; 2], error_mm: [f64; 2], max_len: usize) {
+        self.t_s.push(t_s);
+        self.desired_mm
+            .push(PlotPoint::new(desired_mm[0], desired_mm[1]));
+        self.error_mm.push(error_mm);
+        if self.t_s.len() > 2 * max_len {
+            let excess = self.t_s.len() - max_len;
+            self.t_s.drain(..excess);
+            self.desired_mm.drain(..excess);
+            self.error_mm.drain(..excess);
+        }
+    }
+
+    /// The desired path and the actual one with its error magnified `scale` times
+    /// (desired − scale·error), from `from_t_s` on, thinned to at most `max_points` each.
+    pub fn since(
+        &self,
+        from_t_s: f64,
+        scale: f64,
+        max_points: usize,
+    ) -> (Vec<PlotPoint>, Vec<PlotPoint>) {
+        let start = self.t_s.partition_point(|t| *t < from_t_s);
+        let count = self.t_s.len() - start;
+        let stride = count.div_ceil(max_points.max(1)).max(1);
+        let picked = (start..self.t_s.len()).step_by(stride);
+        let desired: Vec<PlotPoint> = picked.clone().map(|k| self.desired_mm[k]).collect();
+        let actual = picked
+            .map(|k| {
+                let (d, e) = (self.desired_mm[k], self.error_mm[k]);
+                PlotPoint::new(d.x - scale * e[0], d.y - scale * e[1])
+            })
+            .collect();
+        (desired, actual)
+    }
+}
+
 /// Plot data of one run, in display units: mrad, mm, N·m, rad/s; x is simulated time (s).
 #[derive(Clone, Debug)]
 pub struct History {
@@ -75,6 +122,7 @@ pub struct History {
     pub plate_error_mm: [Series; AXES],
     pub torque_nm: [Series; MOTORS],
     pub speed_rad_s: [Series; MOTORS],
+    pub path: PathTrace,
     /// Simulated time between kept samples (s).
     sample_period_s: f64,
     last_t_s: f64,
@@ -90,6 +138,7 @@ impl History {
             plate_error_mm: Default::default(),
             torque_nm: Default::default(),
             speed_rad_s: Default::default(),
+            path: PathTrace::default(),
             sample_period_s,
             last_t_s: f64::NEG_INFINITY,
             max_len,
@@ -117,6 +166,8 @@ impl History {
         for i in 0..AXES {
             self.plate_error_mm[i].push(t, p[i] * 1e3, n);
         }
+        let d = r.pose_d.position * 1e3;
+        self.path.push(t, [d.x, d.z], [p.x * 1e3, p.z * 1e3], n);
     }
 
     /// Samples held per series.
@@ -155,6 +206,24 @@ mod tests {
         assert!(max > 0.99 && min < -0.99, "{min} {max}");
         // Few points are passed through untouched.
         assert_eq!(s.decimated(0.0, 2.0, 5000).len(), 2000);
+    }
+
+    #[test]
+    fn path_magnifies_the_error_about_the_desired_path() {
+        let mut path = PathTrace::default();
+        for k in 0..100 {
+            let t = f64::from(k);
+            path.push(t, [t, -520.0], [0.01, -0.02], 1000);
+        }
+        let (desired, actual) = path.since(50.0, 100.0, 1000);
+        assert_eq!(desired.len(), 50);
+        assert_eq!(desired[0].x, 50.0);
+        assert!((actual[0].x - 49.0).abs() < 1e-12, "{:?}", actual[0]);
+        assert!((actual[0].y - (-518.0)).abs() < 1e-12, "{:?}", actual[0]);
+        // Thinned to the points asked for, still spanning the window.
+        let (thin, _) = path.since(0.0, 1.0, 10);
+        assert!(thin.len() <= 10, "{}", thin.len());
+        assert!(thin.last().is_some_and(|p| p.x >= 90.0));
     }
 
     #[test]

@@ -535,7 +535,7 @@ pub const LESSONS: &[Lesson] = &[
         title: "Velocity, Jacobian and singularities",
         steps: &[
             LessonStep {
-                text: "Differentiating eq. 1 gives A·Ẋ = B·θ̇. Row i of A holds the rod s_i = C_i − B_i; B is diagonal, B_ii = s_i·∂B_i/∂θ_i. So Ẋ = J·θ̇, J = A⁻¹B, the J of eq. 3. At home J's first row is 0.142 m·(−1, −1, 1, 1): ẋ = 0.57 m/s for θ̇ = (−1, −1, 1, 1) rad/s.",
+                text: "Differentiating eq. 1 gives A·dX/dt = B·dθ/dt. Row i of A holds the rod s_i = C_i − B_i; B is diagonal, B_ii = s_i·∂B_i/∂θ_i. So dX/dt = J·dθ/dt, J = A^-1·B, the J of eq. 3. At home J's first row is 0.142 m·(−1, −1, 1, 1): dx/dt = 0.57 m/s for dθ/dt = (−1, −1, 1, 1) rad/s.",
                 setup: home_jacobian,
                 task: None,
             },

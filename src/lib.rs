@@ -9,13 +9,17 @@ mod e2e;
 mod error;
 mod export;
 mod frame_clock;
+mod help;
 mod history;
+mod layout;
 mod lessons;
 mod link;
+mod paper_torques;
 mod presets;
 mod robot_scene;
 mod runner;
 mod settings;
+mod shortcuts;
 mod stored_settings;
 mod target;
 mod ui;
@@ -32,8 +36,8 @@ pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;
 pub use settings::Settings;
-pub use settings::{KinematicsViews, LessonProgress};
+pub use settings::{KinematicsViews, LessonProgress, PlotKind};
 pub use settings::{
-    TargetBounds, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
-    TARGET_BOUNDS,
+    TargetBounds, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PATH_ERROR_SCALES, PAYLOAD_RANGE_KG,
+    PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG, TARGET_BOUNDS, TEXT_ZOOM_RANGE,
 };

@@ -44,8 +44,8 @@ fn f(p: DVec3) -> Vec3 {
 
 /// Floor grid (5 cm squares, every 50 cm brighter) and base-frame axes in a floor corner.
 pub fn add_floor(scene: &mut Scene) {
-    let half = 0.5_f32;
-    let step = 0.05_f32;
+    let half = GRID_HALF_M;
+    let step = GRID_STEP_M;
     let n = (2.0 * half / step).round() as i32;
     for k in 0..=n {
         let t = -half + k as f32 * step;
@@ -65,17 +65,31 @@ pub fn add_floor(scene: &mut Scene) {
             color,
         );
     }
-    // In a corner, so the tool's shadow does not hide it.
-    let o = Vec3::new(-half, -half, FLOOR_Z_M + 0.001);
-    let len = 0.12;
-    for (axis, color) in [
-        (Vec3::X, Color32::from_rgb(220, 60, 60)),
-        (Vec3::Y, Color32::from_rgb(70, 190, 80)),
-        (Vec3::Z, Color32::from_rgb(70, 120, 230)),
-    ] {
-        scene.cylinder(o, o + len * axis, 0.004, color);
-        scene.sphere(o + len * axis, 0.007, color);
+    for (axis, _, color) in axes() {
+        let o = axis_origin();
+        scene.cylinder(o, o + AXIS_LEN_M * axis, 0.004, color);
+        scene.sphere(o + AXIS_LEN_M * axis, 0.007, color);
     }
+}
+
+/// Half the floor grid's side and its spacing (m); every tenth line is brighter.
+pub const GRID_HALF_M: f32 = 0.5;
+pub const GRID_STEP_M: f32 = 0.05;
+/// Length of the axis triad's arrows (m).
+pub const AXIS_LEN_M: f32 = 0.12;
+
+/// The axis triad's origin: a corner of the floor, so the tool's shadow does not hide it.
+pub fn axis_origin() -> Vec3 {
+    Vec3::new(-GRID_HALF_M, -GRID_HALF_M, FLOOR_Z_M + 0.001)
+}
+
+/// The base frame's axes: direction, letter, colour.
+pub fn axes() -> [(Vec3, &'static str, Color32); 3] {
+    [
+        (Vec3::X, "x", Color32::from_rgb(220, 60, 60)),
+        (Vec3::Y, "y", Color32::from_rgb(70, 190, 80)),
+        (Vec3::Z, "z", Color32::from_rgb(70, 120, 230)),
+    ]
 }
 
 /// The robot: frame, motors, arms, parallelogram rods, ball joints, traveling plate and tool.

@@ -79,6 +79,8 @@ pub struct Runner {
     pub last_frame: FrameStats,
     /// Wall-clock cost per simulated second, smoothed (s/s).
     pub cost_per_sim_s: f64,
+    /// When the current follow-target move began (simulated s).
+    pub move_started_s: f64,
     last_trail_t_s: f64,
     last_export_t_s: f64,
     /// Simulated time owed to the next frame (less than one plant step).
@@ -102,6 +104,7 @@ impl Default for Runner {
             records: Vec::new(),
             last_frame: FrameStats::default(),
             cost_per_sim_s: 0.0,
+            move_started_s: 0.0,
             last_trail_t_s: f64::NEG_INFINITY,
             last_export_t_s: f64::NEG_INFINITY,
             owed_s: 0.0,
@@ -180,6 +183,7 @@ impl Runner {
         self.last_trail_t_s = f64::NEG_INFINITY;
         self.last_export_t_s = f64::NEG_INFINITY;
         self.owed_s = 0.0;
+        self.move_started_s = 0.0;
     }
 
     /// Back to rest at the start of the run.
@@ -195,6 +199,7 @@ impl Runner {
         };
         sim.move_to(target)?;
         self.metrics.current = Metrics::default();
+        self.move_started_s = sim.time_s();
         self.playing = true;
         Ok(())
     }
@@ -269,25 +274,26 @@ impl Runner {
             _ => None,
         };
         let mut steps = 0_usize;
+        let mut end_early = false;
         while sim.time_s() + 0.5 * dt < end {
-            // Pause at the end of a cycle when not looping.
-            if let Some(tc) = cycle_s {
-                let before = (sim.trajectory_time_s() / tc + 1e-9).floor();
-                let after = ((sim.trajectory_time_s() + dt) / tc + 1e-9).floor();
-                if after > before {
-                    if !s.looping && steps > 0 {
-                        self.playing = false;
-                        break;
-                    }
-                    self.metrics.completed += 1;
-                    self.metrics.last = Some(core::mem::take(&mut self.metrics.current));
-                }
-            }
+            let cycle_before = cycle_s.map(|tc| (sim.trajectory_time_s() / tc + 1e-9).floor());
             match sim.step() {
                 Ok(r) => {
                     let r = *r;
                     steps += 1;
                     self.metrics.current.add(&r, dt, rated);
+                    // The step that ends a cycle closes its metrics; without looping, playback
+                    // stops there, on the cycle's last sample.
+                    if let (Some(tc), Some(before)) = (cycle_s, cycle_before) {
+                        if (sim.trajectory_time_s() / tc + 1e-9).floor() > before {
+                            self.metrics.completed += 1;
+                            self.metrics.last = Some(core::mem::take(&mut self.metrics.current));
+                            if !s.looping {
+                                self.playing = false;
+                                end_early = true;
+                            }
+                        }
+                    }
                     self.history.record(&r);
                     if r.t_s >= self.last_trail_t_s + TRAIL_SAMPLE_S {
                         self.last_trail_t_s = r.t_s;
@@ -310,6 +316,9 @@ impl Runner {
                     self.playing = false;
                     break;
                 }
+            }
+            if end_early {
+                break;
             }
             if steps % 64 == 0 && budget_s.is_some_and(|b| start_wall.elapsed().as_secs_f64() > b) {
                 break;

@@ -16,6 +16,12 @@ pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
 pub const ROTATION_RANGE_DEG: RangeInclusive<f64> = -70.0..=70.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
+/// Size of text and widgets chosen by the user (egui zoom factor, on top of the browser's).
+pub const TEXT_ZOOM_RANGE: RangeInclusive<f32> = 0.75..=2.0;
+/// Simulated time between the rows of the run CSV (ms).
+pub const CSV_INTERVAL_RANGE_MS: RangeInclusive<f64> = 1.0..=100.0;
+/// How much the x–z path plot magnifies the tracking error (actual = desired − k·error).
+pub const PATH_ERROR_SCALES: [u16; 4] = [1, 10, 100, 1000];
 
 /// Where the target may be put (base frame Σb, m and rad), by typing, dragging, a link or a
 /// stored setting alike. Wider than the workspace, so the robot can be asked for a pose it
@@ -133,6 +139,71 @@ pub struct Settings {
     pub views: KinematicsViews,
     /// The lesson being followed, if any.
     pub lesson: Option<LessonProgress>,
+    /// Projector layout: larger text, the 3D view and one plot enlarged, side panels away.
+    pub presentation: bool,
+    /// The plot shown in presentation mode.
+    pub presented_plot: PlotKind,
+    /// Which live plots are shown (indexed like [`PlotKind::ALL`]).
+    pub shown_plots: [bool; PlotKind::ALL.len()],
+    /// Text and widget size (1 = egui's default), kept within [`TEXT_ZOOM_RANGE`].
+    pub text_zoom: f32,
+    /// Simulated time between rows of the run CSV (ms).
+    pub csv_interval_ms: f64,
+    /// Error magnification of the x–z path plot, one of [`PATH_ERROR_SCALES`].
+    pub path_error_scale: u16,
+}
+
+/// The live plots.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum PlotKind {
+    /// Motor angle errors θd − θ (the paper's panels a–b).
+    #[default]
+    JointError,
+    /// Plate position errors Xd − X (panel c).
+    PlateError,
+    /// Motor torques against the limit (Fig. 13).
+    Torque,
+    /// Motor speeds against the rated speed.
+    Speed,
+    /// Desired and actual plate path in the x–z plane (panel d).
+    PathXz,
+}
+
+impl PlotKind {
+    pub const ALL: [Self; 5] = [
+        Self::JointError,
+        Self::PlateError,
+        Self::Torque,
+        Self::Speed,
+        Self::PathXz,
+    ];
+
+    /// Position in [`Self::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Key in the browser test's report (`plot_<name>`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::JointError => "joint_error",
+            Self::PlateError => "plate_error",
+            Self::Torque => "torque",
+            Self::Speed => "speed",
+            Self::PathXz => "path_xz",
+        }
+    }
+
+    /// Short label for menus.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::JointError => "Motor angle error",
+            Self::PlateError => "Plate error",
+            Self::Torque => "Motor torque",
+            Self::Speed => "Motor speed",
+            Self::PathXz => "Path in x–z",
+        }
+    }
 }
 
 /// Which kinematics overlays and panels are shown.
@@ -177,6 +248,12 @@ impl Default for Settings {
             plot_window_s: 2.0,
             views: KinematicsViews::default(),
             lesson: None,
+            presentation: false,
+            presented_plot: PlotKind::default(),
+            shown_plots: [true; PlotKind::ALL.len()],
+            text_zoom: 1.0,
+            csv_interval_ms: 1.0,
+            path_error_scale: 100,
         }
     }
 }
@@ -195,6 +272,42 @@ impl Settings {
             self.gains = d.gains;
         }
         self.target = TARGET_BOUNDS.clamp(self.target, d.target);
+        self.text_zoom = if self.text_zoom.is_finite() {
+            self.text_zoom
+                .clamp(*TEXT_ZOOM_RANGE.start(), *TEXT_ZOOM_RANGE.end())
+        } else {
+            d.text_zoom
+        };
+        self.csv_interval_ms = clamp(
+            self.csv_interval_ms,
+            &CSV_INTERVAL_RANGE_MS,
+            d.csv_interval_ms,
+        );
+        if !PATH_ERROR_SCALES.contains(&self.path_error_scale) {
+            self.path_error_scale = d.path_error_scale;
+        }
         self
+    }
+
+    /// Back to the paper's scenario: gains, controller, cycle, payload, saturation, mode and
+    /// target as on first start. The camera, the layout (presentation, plots, text size), the
+    /// export interval and the open lesson stay as the user set them.
+    #[must_use]
+    pub fn with_scenario_defaults(&self) -> Self {
+        let d = Self::default();
+        Self {
+            camera: self.camera,
+            presentation: self.presentation,
+            presented_plot: self.presented_plot,
+            shown_plots: self.shown_plots,
+            text_zoom: self.text_zoom,
+            csv_interval_ms: self.csv_interval_ms,
+            path_error_scale: self.path_error_scale,
+            plot_window_s: self.plot_window_s,
+            overlay_previous: self.overlay_previous,
+            lesson: self.lesson,
+            views: self.views,
+            ..d
+        }
     }
 }

@@ -1,4 +1,8 @@
-//! The eframe application: layout, and applying the UI's commands to the simulation.
+//! The eframe application: its state, and applying the UI's commands to the simulation. The
+//! layout is in `panels.rs`, the 3D scene in `scene.rs`.
+
+mod panels;
+mod scene;
 
 use glam::DVec4;
 use h4_core::{Params, PlatePose, PlateTrajectory, Robot, SingularityMeasures};
@@ -35,8 +39,16 @@ pub struct H4App {
     reporter: Reporter,
     /// A scenario link being copied to the clipboard (the browser answers later).
     pending_copy: Option<(PendingCopy, String)>,
-    /// The "About the model" window is open.
-    show_about: bool,
+    /// The help window.
+    help: ui::HelpState,
+    /// Side panels the user opened or closed (else the window size decides).
+    panels: crate::layout::PanelChoice,
+    /// The control the help pointed at, until this time (egui time, s).
+    highlight: Option<(crate::help::Control, f64)>,
+    /// The sampled loop's stability for these gains and this payload (dynamic modes).
+    loop_stability: Option<(h4_core::Gains, f64, Option<h4_core::LoopStability>)>,
+    /// The Fig. 13 window's runs, while it is open.
+    fig13: Option<crate::paper_torques::PaperTorques>,
     /// The app's own CPU time per frame.
     frame_clock: FrameClock,
     /// The workspace slice through the target (kinematic mode, when shown).
@@ -51,6 +63,11 @@ pub struct H4App {
     assembly_pick: usize,
 }
 
+/// How long a control the help points at stays outlined (s).
+const HIGHLIGHT_S: f64 = 4.0;
+/// Text size step of Ctrl + / Ctrl − and the top bar's buttons.
+const TEXT_ZOOM_STEP: f32 = 1.1;
+
 /// Time a frame may spend on the workspace slice.
 const WORKSPACE_BUDGET: web_time::Duration = web_time::Duration::from_micros(1500);
 /// Drawn size of the ellipsoids: metres per (m/s per rad/s) and per (N per N·m).
@@ -62,6 +79,9 @@ impl H4App {
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
         // Dark panels frame the dark 3D view better than the light default.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
+        // The app owns the zoom (text size, presentation, screen size; see `apply_zoom`) and
+        // reads Ctrl + / Ctrl − / Ctrl 0 itself (`shortcuts.rs`).
+        cc.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         let stored = cc.storage.and_then(Settings::load).unwrap_or_default();
         let link = page_link();
         let mut app = Self::from_link(stored, link.as_deref());
@@ -106,7 +126,11 @@ impl H4App {
             backend: "no GPU renderer".to_owned(),
             reporter: Reporter::default(),
             pending_copy: None,
-            show_about: false,
+            help: ui::HelpState::default(),
+            panels: crate::layout::PanelChoice::default(),
+            highlight: None,
+            fig13: None,
+            loop_stability: None,
             frame_clock: FrameClock::default(),
             workspace: WorkspaceView::default(),
             map_texture: ui::MapTexture::default(),
@@ -211,6 +235,9 @@ impl H4App {
             ctx.request_repaint();
         }
         self.update_assembly_modes();
+        if self.settings.mode.is_dynamic() {
+            self.update_loop_stability();
+        }
         if self.settings.mode == Mode::Kinematic && self.settings.views.workspace {
             if let Some(robot) = self.robot.as_ref() {
                 self.workspace.update(
@@ -224,96 +251,6 @@ impl H4App {
                 }
             }
         }
-    }
-
-    /// The whole UI; separate from [`eframe::App::ui`] so tests can drive it without a frame.
-    pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
-        self.poll_copy();
-        let mut widgets = WidgetRects::default();
-        let mut out = core::mem::take(&mut self.commands);
-        // The panels are not filled: the frame is cleared to their colour instead (see
-        // `clear_color`). A software rasteriser (SwiftShader) spends about as long on each pixel
-        // egui fills as on a whole clear, and the panels cover most of the window.
-        ui.visuals_mut().panel_fill = egui::Color32::TRANSPARENT;
-        self.top_bar_ui(ui);
-        self.status_bar_ui(ui);
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(290.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    let view = ui::ControlsView {
-                        playing: self.runner.playing,
-                        time_s: self.runner.time_s(),
-                        has_sim: self.runner.sim().is_some(),
-                        max_torque_nm: self.limits().max_torque_nm,
-                    };
-                    let rects = ui::controls_ui(ui, &mut self.settings, view, &mut out);
-                    widgets.play = rects.play;
-                    widgets.pause = rects.pause;
-                    widgets.reset = rects.reset;
-                    ui.separator();
-                    let displayed = self.displayed();
-                    let measures = self.measures(displayed);
-                    let view = ui::TargetView {
-                        target_error: self.target_error.as_ref(),
-                        beyond_stops: self.beyond_stops(),
-                        theta: displayed.map(|d| d.0),
-                        pose: displayed.map(|d| d.1),
-                        measures,
-                    };
-                    ui::target_ui(ui, &mut self.settings.target, view, &mut out);
-                });
-            });
-        if self.settings.mode.is_dynamic() {
-            self.metrics_panel_ui(ui);
-            self.plots_panel_ui(ui);
-        } else {
-            let rects = self.kinematics_panel_ui(ui, &mut out);
-            widgets.leg3_mode = rects.leg3_mode;
-            widgets.workspace_toggle = rects.workspace_toggle;
-        }
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE)
-            .show(ui, |ui| {
-                let (scene, handles) = self.build_scene();
-                let response =
-                    view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
-                widgets.view3d = Some(response.rect);
-                widgets.target_handle = self.target_rect(&response);
-                self.label_legs(ui, &response);
-                self.handle_view(&response, &mut out);
-                self.notices_over_view(ui, response.rect, &mut out);
-            });
-        ui::about_model_ui(ui.ctx(), &mut self.show_about);
-        for command in out {
-            self.apply(command, ui.ctx());
-        }
-        let (plate, _) = self
-            .displayed()
-            .map_or((PlatePose::default(), ()), |d| (d.1, ()));
-        self.reporter.frame(
-            ui.ctx(),
-            &UiState {
-                sim_time_s: self.runner.time_s(),
-                playing: self.runner.playing,
-                plot_points: self.runner.history.len(),
-                plate,
-                target: self.settings.target,
-                frame_cpu_ms: self.frame_clock.median_ms(),
-                mode: self.settings.mode.name(),
-                working_mode: self.settings.working_mode.index(),
-                theta: self.displayed().map_or([f64::NAN; 4], |d| d.0.to_array()),
-                target_error: self.target_error.is_some(),
-                workspace_outline: if self.settings.views.workspace {
-                    self.workspace.outline().len()
-                } else {
-                    0
-                },
-                widgets,
-            },
-        );
-        self.frame_clock.stop();
     }
 
     fn measures(&self, displayed: Option<(DVec4, PlatePose)>) -> Option<SingularityMeasures> {
@@ -358,356 +295,12 @@ impl H4App {
             .map(h4_core::AssemblyModes::len)
     }
 
-    /// The kinematics panel on the right (kinematic mode).
-    fn kinematics_panel_ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        out: &mut Vec<Command>,
-    ) -> ui::KinematicsRects {
-        let Some(robot) = self.robot.as_ref() else {
-            return ui::KinematicsRects::default();
-        };
-        let configuration = self
-            .displayed()
-            .map(|(theta, pose)| robot.configuration(theta, &pose));
-        let assembly_mode_count = self.assembly_mode_count();
-        egui::Panel::right("kinematics")
-            .resizable(true)
-            .default_size(300.0)
-            .min_size(260.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .show(ui, |ui| {
-                        if let Some(progress) = self.settings.lesson {
-                            let state =
-                                configuration.as_ref().map(|c| crate::lessons::LessonState {
-                                    robot,
-                                    configuration: c,
-                                    settings: &self.settings,
-                                    assembly_mode_count,
-                                });
-                            ui::learn_ui(ui, progress, state.as_ref(), out);
-                            ui.separator();
-                        }
-                        let view = ui::KinematicsView {
-                            assembly: self.assembly.as_ref().map(|(_, m)| m),
-                            assembly_pick: self.assembly_pick,
-                            configuration: configuration.as_ref(),
-                            workspace: &self.workspace,
-                            target: self.settings.target,
-                        };
-                        ui::kinematics_ui(ui, &mut self.settings, &view, &mut self.map_texture, out)
-                    })
-                    .inner
-            })
-            .inner
-    }
-
-    /// Notices float over the top of the 3D view, so they never shrink it.
-    fn notices_over_view(&self, ui: &mut egui::Ui, view: egui::Rect, out: &mut Vec<Command>) {
-        let area = egui::Rect::from_min_size(
-            view.min + egui::vec2(8.0, 8.0),
-            egui::vec2((view.width() - 16.0).min(560.0), view.height() - 16.0),
-        );
-        let mut overlay = ui.new_child(
-            egui::UiBuilder::new()
-                .max_rect(area)
-                .layout(egui::Layout::top_down(egui::Align::Min)),
-        );
-        if let Some(err) = &self.runner.error {
-            let notice = Notice::error(format!("{}. Press Reset.", sentence(&describe(err))));
-            ui::notice_ui(&mut overlay, &notice, false);
-        }
-        ui::notices_ui(&mut overlay, &self.notices, out);
-    }
-
-    /// Leg numbers beside the motors, over the 3D view.
-    fn label_legs(&self, ui: &egui::Ui, response: &ViewResponse) {
-        let Some(robot) = self.robot.as_ref() else {
-            return;
-        };
-        let painter = ui.painter_at(response.rect);
-        for (i, leg) in robot.legs().iter().enumerate() {
-            let at = (leg.motor_in_base * 1.35 + glam::DVec3::new(0.0, 0.0, 0.06)).as_vec3();
-            if let Some(p) = self.settings.camera.project(response.rect, at) {
-                painter.text(
-                    p,
-                    egui::Align2::CENTER_CENTER,
-                    format!("{}", i + 1),
-                    egui::FontId::proportional(18.0),
-                    egui::Color32::from_rgb(235, 235, 240),
-                );
-            }
-        }
-    }
-
-    fn top_bar_ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::top("top_bar").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.heading("H4 simulator");
-                ui.separator();
-                ui.label(self.settings.mode.label());
-                ui.separator();
-                if ui.button("Reset view").clicked() {
-                    self.settings.camera.reset();
-                }
-                let learning = self.settings.lesson.is_some();
-                if ui
-                    .selectable_label(learning, "Learn")
-                    .on_hover_text(
-                        "Short guided lessons on the H4's kinematics, with tasks the app checks",
-                    )
-                    .clicked()
-                {
-                    let open = if learning {
-                        None
-                    } else {
-                        Some(h4_sim_first_lesson())
-                    };
-                    self.commands.push(Command::OpenLesson(open));
-                }
-                if ui
-                    .button("About the model")
-                    .on_hover_text("What the simulation simplifies or leaves out")
-                    .clicked()
-                {
-                    self.show_about = !self.show_about;
-                }
-            });
-        });
-    }
-
-    fn status_bar_ui(&self, ui: &mut egui::Ui) {
-        egui::Panel::bottom("status_bar").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.label(egui::RichText::new(&self.backend).small().weak());
-                if let Some(ms) = self.frame_clock.median_ms() {
-                    ui.separator();
-                    ui.label(egui::RichText::new(format!("frame CPU: {ms:.1} ms")).small().weak())
-                        .on_hover_text("The app's own time per frame (logic, UI, plots, scene), median of the last 60 frames; drawing on the GPU is not in it");
-                }
-                if self.settings.mode.is_dynamic() {
-                    ui.separator();
-                    let cost_ms = self.runner.cost_per_sim_s * 1e3;
-                    let mut text = if cost_ms > 0.0 {
-                        format!("simulation: {cost_ms:.1} ms per simulated s")
-                    } else {
-                        "simulation: not run yet".to_owned()
-                    };
-                    if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
-                        text.push_str(&format!(
-                            " · running at {:.0} % of the requested speed",
-                            ratio * 100.0
-                        ));
-                    }
-                    ui.label(egui::RichText::new(text).small().weak());
-                }
-            });
-        });
-    }
-
     /// The robot's limits (the defaults when there is no robot).
     fn limits(&self) -> h4_core::Limits {
         self.robot
             .as_ref()
             .map(|r| r.params().limits.clone())
             .unwrap_or_default()
-    }
-
-    fn metrics_panel_ui(&self, ui: &mut egui::Ui) {
-        let max_torque = self.limits().max_torque_nm;
-        // A minimum width that fits the figures, so the panel does not widen (and squeeze the
-        // plots) when the first cycle completes.
-        egui::Panel::right("metrics")
-            .resizable(true)
-            .default_size(240.0)
-            .min_size(240.0)
-            .show(ui, |ui| {
-                ui::metrics_ui(ui, &self.runner.metrics, max_torque);
-            });
-    }
-
-    fn plots_panel_ui(&mut self, ui: &mut egui::Ui) {
-        let limits = self.limits();
-        egui::Panel::bottom("plots")
-            .resizable(true)
-            .default_size(250.0)
-            .min_size(170.0)
-            .show(ui, |ui| {
-                // Fill the panel: it stores the size of its contents, so contents a few points
-                // short of it would shrink it a little every frame.
-                ui.set_min_height(ui.available_height());
-                ui.horizontal(|ui| {
-                    ui.checkbox(&mut self.settings.overlay_previous, "Overlay previous run");
-                    ui.add(
-                        egui::Slider::new(&mut self.settings.plot_window_s, 0.2..=20.0)
-                            .logarithmic(true)
-                            .text("window (s)"),
-                    );
-                });
-                let view = ui::PlotsView {
-                    history: &self.runner.history,
-                    previous: self
-                        .settings
-                        .overlay_previous
-                        .then_some(self.runner.previous.as_ref())
-                        .flatten(),
-                    window_s: self.settings.plot_window_s,
-                    follow: self.runner.playing,
-                    max_torque_nm: limits.max_torque_nm,
-                    rated_speed_rad_s: limits.rated_speed_rad_s,
-                };
-                ui::plots_ui(ui, view);
-            });
-    }
-
-    fn build_scene(&self) -> (Scene, Vec<Handle>) {
-        let mut scene = Scene::default();
-        robot_scene::add_floor(&mut scene);
-        if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
-            let pose = self
-                .add_assembly_ghosts(&mut scene, robot, theta)
-                .unwrap_or(pose);
-            let rod_spacing_m = robot.params().geometry.rod_spacing_m;
-            let kinematic = self.settings.mode == Mode::Kinematic;
-            let configuration = robot.configuration(theta, &pose);
-            let tint = kinematic
-                .then(|| robot_scene::SingularityTint::of(&configuration.singularity_measures()));
-            robot_scene::add_robot(
-                &mut scene,
-                &robot.points(theta, &pose),
-                rod_spacing_m,
-                tint.as_ref(),
-            );
-            if kinematic {
-                self.add_kinematics_overlays(&mut scene, &configuration);
-            }
-        }
-        let mut handles = Vec::new();
-        if let Some(sim) = self.runner.sim() {
-            if let PlateTrajectory::Adept(cycle) = sim.trajectory() {
-                let tc = cycle.cycle_time_s();
-                let path = (0..=200).map(|k| cycle.sample(tc * f64::from(k) / 200.0).pose.position);
-                robot_scene::add_path(&mut scene, path, egui::Color32::from_rgb(230, 200, 70));
-            }
-            robot_scene::add_path(
-                &mut scene,
-                self.runner.trail.iter().copied(),
-                egui::Color32::from_rgb(80, 220, 230),
-            );
-        }
-        {
-            // Shown in every mode; dragging it in the Adept mode switches to follow-target.
-            let t = self.settings.target;
-            robot_scene::add_target(
-                &mut scene,
-                t.position,
-                t.alpha_rad,
-                self.target_error.is_none(),
-                false,
-            );
-            let c = t.position.as_vec3();
-            handles.push(Handle {
-                center: c,
-                radius: TARGET_RADIUS_M,
-            });
-            handles.push(Handle {
-                center: c + glam::Vec3::new(0.0, 0.0, HEIGHT_HANDLE_OFFSET_M),
-                radius: HEIGHT_HANDLE_RADIUS_M,
-            });
-        }
-        (scene, handles)
-    }
-
-    /// The assembly modes not picked, as ghosts; returns the picked pose (drawn solid).
-    fn add_assembly_ghosts(
-        &self,
-        scene: &mut Scene,
-        robot: &Robot,
-        theta: DVec4,
-    ) -> Option<PlatePose> {
-        let (_, Ok(modes)) = self.assembly.as_ref()? else {
-            return None;
-        };
-        let ghost = egui::Color32::from_rgb(190, 150, 255);
-        for (i, m) in modes.iter().enumerate() {
-            if i != self.assembly_pick {
-                robot_scene::add_ghost(scene, &robot.points(theta, &m.pose), ghost);
-            }
-        }
-        modes.as_slice().get(self.assembly_pick).map(|m| m.pose)
-    }
-
-    /// Ellipsoids at the tool and the workspace outline, when shown.
-    fn add_kinematics_overlays(&self, scene: &mut Scene, configuration: &h4_core::Configuration) {
-        let views = self.settings.views;
-        if views.ellipsoids {
-            if let Ok(t) = configuration.transmission() {
-                let tool = configuration.pose.position - glam::DVec3::new(0.0, 0.0, 0.085);
-                let blue = egui::Color32::from_rgb(90, 160, 255);
-                let orange = egui::Color32::from_rgb(255, 150, 60);
-                robot_scene::add_ellipsoid(
-                    scene,
-                    tool,
-                    &t.velocity,
-                    VELOCITY_ELLIPSOID_SCALE,
-                    blue,
-                );
-                robot_scene::add_ellipsoid(scene, tool, &t.force, FORCE_ELLIPSOID_SCALE, orange);
-            }
-        }
-        if views.workspace {
-            let colour = egui::Color32::from_rgb(120, 230, 140);
-            robot_scene::add_segments(scene, self.workspace.outline(), colour);
-        }
-    }
-
-    /// Screen rectangle of the target sphere (for the browser test), when it is shown.
-    fn target_rect(&self, response: &ViewResponse) -> Option<egui::Rect> {
-        let p = self.settings.target.position.as_vec3();
-        let camera = &self.settings.camera;
-        let center = camera.project(response.rect, p)?;
-        let edge = camera.project(
-            response.rect,
-            p + glam::Vec3::new(0.0, 0.0, TARGET_RADIUS_M),
-        )?;
-        let r = (edge - center).length().max(4.0);
-        let rect = egui::Rect::from_center_size(center, egui::vec2(2.0 * r, 2.0 * r));
-        response.rect.intersects(rect).then_some(rect)
-    }
-
-    /// Turns drags and wheel turns on the target's handles into target changes.
-    fn handle_view(&mut self, response: &ViewResponse, out: &mut Vec<Command>) {
-        let target = &mut self.settings.target;
-        if let Some(drag) = response.drag {
-            let before = *target;
-            match drag.index {
-                0 => {
-                    if let Some(hit) = drag.ray.hit_horizontal_plane(target.position.z as f32) {
-                        target.position.x = f64::from(hit.x);
-                        target.position.y = f64::from(hit.y);
-                    }
-                }
-                _ => {
-                    if let Some(z) = drag.ray.closest_z_on_vertical(target.position.as_vec3()) {
-                        let z = f64::from(z) - f64::from(HEIGHT_HANDLE_OFFSET_M);
-                        target.position.z = z;
-                    }
-                }
-            }
-            *target = TARGET_BOUNDS.clamp(*target, before);
-            if *target != before || drag.stopped {
-                out.push(Command::TargetChanged {
-                    settled: drag.stopped,
-                });
-            }
-        }
-        if let Some((_, scroll)) = response.handle_scroll {
-            let before = *target;
-            target.alpha_rad += f64::from(scroll) * 0.0015;
-            *target = TARGET_BOUNDS.clamp(*target, before);
-            out.push(Command::TargetChanged { settled: true });
-        }
     }
 
     /// Applies one command from the UI.
@@ -733,6 +326,10 @@ impl H4App {
                 if self.settings.mode == Mode::Adept {
                     // Moving the target takes over from the Adept cycle.
                     self.set_mode(Mode::FollowTarget, settled);
+                    self.tell(
+                        ctx,
+                        "Moving the target switched to \"Dynamic: follow target\": the robot now moves to the target. Pick \"Dynamic: Adept cycle\" under Mode to go back.",
+                    );
                 } else if settled {
                     self.issue_move();
                 } else {
@@ -742,10 +339,20 @@ impl H4App {
                 }
             }
             Command::Preset(preset) => {
+                let saturation_before = self.settings.saturation;
                 preset.apply(&mut self.settings);
                 self.runner.rebuild(&self.settings, None);
                 self.runner.playing = self.runner.sim().is_some();
                 self.refresh_target();
+                let mut text = format!(
+                    "{}: {}, paper gains, no payload.",
+                    preset.label(),
+                    preset.description()
+                );
+                if saturation_before && !self.settings.saturation {
+                    text.push_str(" Torque saturation turned off, as in the paper.");
+                }
+                self.tell(ctx, text);
             }
             Command::CopyLink => {
                 let url = format!("{}#{}", page_base_url(), link::encode(&self.settings));
@@ -753,7 +360,8 @@ impl H4App {
                 self.poll_copy();
             }
             Command::ExportCsv => {
-                let csv = export::run_csv(self.runner.records());
+                let csv =
+                    export::run_csv(self.runner.records(), self.settings.csv_interval_ms * 1e-3);
                 let result = export::save("h4-run.csv", "text/csv", &csv);
                 self.push_result(result);
             }
@@ -770,7 +378,115 @@ impl H4App {
             Command::SetWorkingMode(mode) => self.set_working_mode(mode),
             Command::PickAssemblyMode(i) => self.assembly_pick = i,
             Command::OpenLesson(progress) => self.open_lesson(progress),
+            Command::TogglePlay => {
+                let next = if self.runner.playing {
+                    Command::Pause
+                } else {
+                    Command::Play
+                };
+                self.apply(next, ctx);
+            }
+            Command::TogglePresentation => {
+                self.settings.presentation = !self.settings.presentation;
+                // Leaving gives the panels back to the window size.
+                self.panels = crate::layout::PanelChoice::default();
+            }
+            Command::ToggleHelp => self.help.open = !self.help.open,
+            Command::ShowControl(control) => {
+                self.panels.controls = Some(true);
+                self.highlight = Some((control, ctx.input(|i| i.time) + HIGHLIGHT_S));
+            }
+            Command::RestoreDefaults => self.restore_defaults(ctx),
+            Command::Zoom(step) => {
+                let zoom = match step {
+                    0 => 1.0,
+                    s if s > 0 => self.settings.text_zoom * TEXT_ZOOM_STEP,
+                    _ => self.settings.text_zoom / TEXT_ZOOM_STEP,
+                };
+                let range = crate::settings::TEXT_ZOOM_RANGE;
+                self.settings.text_zoom = zoom.clamp(*range.start(), *range.end());
+            }
+            Command::ToggleFig13 => {
+                self.fig13 = match self.fig13 {
+                    Some(_) => None,
+                    None => Some(crate::paper_torques::PaperTorques::default()),
+                };
+            }
         }
+    }
+
+    /// Gains, controller and scenario back to the paper's; a fresh run from the cycle's start.
+    fn restore_defaults(&mut self, ctx: &egui::Context) {
+        self.settings = self.settings.with_scenario_defaults();
+        self.kinematic = self
+            .robot
+            .as_ref()
+            .and_then(|r| KinematicState::new(r, self.settings.target, self.settings.working_mode));
+        self.runner.rebuild(&self.settings, None);
+        self.refresh_target();
+        self.tell(
+            ctx,
+            "Defaults restored: the paper's dynamic controller and gains, Tc = 0.84 s, no payload, torque saturation on.",
+        );
+    }
+
+    /// A notice about a setting the app changed; it fades by itself.
+    fn tell(&mut self, ctx: &egui::Context, text: impl Into<String>) {
+        let now = ctx.input(|i| i.time);
+        self.notices.push(Notice::fading(text, now));
+    }
+
+    /// The control the help points at, while it is outlined.
+    fn highlighted(&self, ctx: &egui::Context) -> Option<crate::help::Control> {
+        let (control, until) = self.highlight?;
+        let now = ctx.input(|i| i.time);
+        if now < until {
+            ctx.request_repaint_after(web_time::Duration::from_secs_f64(until - now));
+            Some(control)
+        } else {
+            None
+        }
+    }
+
+    /// The sampled loop's stability for the gains set (dynamic modes).
+    fn stability(&self) -> Option<h4_core::LoopStability> {
+        self.loop_stability.as_ref().and_then(|(_, _, s)| *s)
+    }
+
+    /// Re-estimates the loop's stability when the gains or the payload changed.
+    fn update_loop_stability(&mut self) {
+        let s = &self.settings;
+        let key = (s.gains, s.payload_kg);
+        if self
+            .loop_stability
+            .as_ref()
+            .is_some_and(|(g, p, _)| (*g, *p) == key)
+        {
+            return;
+        }
+        let (params, _) = crate::runner::params_and_config(s);
+        let estimate = h4_core::sampled_loop_stability(&s.gains, &params).ok();
+        self.loop_stability = Some((key.0, key.1, estimate));
+    }
+
+    /// What to tell the user about a run that stopped: the core's reason, the likely cause
+    /// from the loop analysis when it went unstable, and what to do.
+    fn halt_message(&self, error: &h4_core::SimError) -> String {
+        let mut text = sentence(&describe(error));
+        let unstable = error
+            .halt_reason()
+            .is_some_and(h4_core::HaltReason::is_instability);
+        if unstable {
+            if let Some(cause) = self.stability().and_then(|s| s.cause) {
+                text.push_str(&format!(". Likely cause: {cause}"));
+            }
+            text.push_str(
+                ". Reset runs again with these gains; Restore defaults goes back to the paper's.",
+            );
+        } else {
+            text.push_str(". Press Reset.");
+        }
+        text
     }
 
     /// Tells the user how a "Copy link" ended, once the clipboard has answered. The link is

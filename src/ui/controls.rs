@@ -1,23 +1,30 @@
-//! Mode, playback, controller and gains, presets, link and export.
+//! The controls: the transport (top bar), and the left panel's sections — mode, playback,
+//! controller and gains, the paper's runs, link and export. Every control says what it does on
+//! hover ([`crate::help::Control::tooltip`]).
 
 use egui::Rect;
-use h4_core::{ControllerKind, Gains};
+use h4_core::{ControllerKind, Gains, LoopVerdict};
 
 use crate::command::Command;
+use crate::help::Control;
 use crate::presets::Preset;
-use crate::runner::STEP_DURATION_S;
 use crate::settings::{
-    Mode, Settings, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
+    Mode, Settings, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG,
+    PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
 };
 
 /// Read-only run state the controls show.
 #[derive(Clone, Copy, Debug)]
-pub struct ControlsView {
+pub struct ControlsView<'a> {
     pub playing: bool,
     pub time_s: f64,
     pub has_sim: bool,
     /// The motors' torque limit (N·m), from the parameters.
     pub max_torque_nm: f64,
+    /// The sampled loop's stability for the gains set (None when it could not be estimated).
+    pub stability: Option<&'a h4_core::LoopStability>,
+    /// The control to point at (from the help), if any.
+    pub highlight: Option<Control>,
 }
 
 /// Screen rectangles of the playback buttons (for the browser test).
@@ -28,208 +35,316 @@ pub struct PlaybackRects {
     pub reset: Option<Rect>,
 }
 
-/// A label and a widget named by it (for screen readers and tests).
-fn labelled(ui: &mut egui::Ui, text: &str, widget: impl egui::Widget) -> egui::Response {
-    let name = ui.label(text);
-    ui.add(widget).labelled_by(name.id)
+const AMBER: egui::Color32 = egui::Color32::from_rgb(235, 180, 70);
+const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+
+/// The control's tooltip; and an outline when the help points at it.
+pub fn explained(
+    ui: &egui::Ui,
+    response: egui::Response,
+    control: Control,
+    highlight: Option<Control>,
+) -> egui::Response {
+    if highlight == Some(control) {
+        ui.painter().rect_stroke(
+            response.rect.expand(3.0),
+            4.0,
+            egui::Stroke::new(2.0, AMBER),
+            egui::StrokeKind::Outside,
+        );
+        response.scroll_to_me(Some(egui::Align::Center));
+    }
+    response.on_hover_text(control.tooltip())
 }
 
-/// The left panel's controls. Returns the playback buttons' rectangles.
-pub fn controls_ui(
+/// A label and a widget named by it (for screen readers and tests), with its tooltip.
+fn labelled(
     ui: &mut egui::Ui,
-    s: &mut Settings,
-    view: ControlsView,
+    text: &str,
+    widget: impl egui::Widget,
+    control: Control,
+    highlight: Option<Control>,
+) -> egui::Response {
+    let name = ui.label(text).on_hover_text(control.tooltip());
+    let response = ui.add(widget).labelled_by(name.id);
+    explained(ui, response, control, highlight)
+}
+
+/// A section of the left panel that folds away.
+pub fn section(ui: &mut egui::Ui, title: &str, add: impl FnOnce(&mut egui::Ui)) {
+    egui::CollapsingHeader::new(egui::RichText::new(title).heading())
+        .default_open(true)
+        .show(ui, add);
+}
+
+/// Play, Pause, Step, Reset and the time (dynamic modes), for the top bar.
+pub fn transport_ui(
+    ui: &mut egui::Ui,
+    view: &ControlsView<'_>,
     out: &mut Vec<Command>,
 ) -> PlaybackRects {
     let mut rects = PlaybackRects::default();
-    ui.heading("Drive");
+    let h = view.highlight;
+    ui.add_enabled_ui(view.has_sim, |ui| {
+        let play = ui.add_enabled(!view.playing, egui::Button::new("Play"));
+        rects.play = Some(play.rect);
+        if explained(ui, play, Control::Play, h).clicked() {
+            out.push(Command::Play);
+        }
+        let pause = ui.add_enabled(view.playing, egui::Button::new("Pause"));
+        rects.pause = Some(pause.rect);
+        if explained(ui, pause, Control::Pause, h).clicked() {
+            out.push(Command::Pause);
+        }
+        let step = ui.button("Step");
+        if explained(ui, step, Control::Step, h).clicked() {
+            out.push(Command::Step);
+        }
+    });
+    let reset = ui.button("Reset");
+    rects.reset = Some(reset.rect);
+    if explained(ui, reset, Control::Reset, h).clicked() {
+        out.push(Command::Reset);
+    }
+    ui.monospace(format!("t = {:.3} s", view.time_s));
+    rects
+}
+
+/// What drives the robot.
+pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView<'_>, out: &mut Vec<Command>) {
     let mut mode = s.mode;
-    egui::ComboBox::from_label("Mode")
+    let combo = egui::ComboBox::from_label("Mode")
         .selected_text(mode.label())
         .show_ui(ui, |ui| {
             for m in Mode::ALL {
                 ui.selectable_value(&mut mode, m, m.label());
             }
-        });
+        })
+        .response;
+    explained(ui, combo, Control::Mode, view.highlight);
     if mode != s.mode {
         out.push(Command::SetMode(mode));
     }
+}
 
-    if s.mode.is_dynamic() {
-        ui.separator();
-        ui.heading("Playback");
-        ui.horizontal(|ui| {
-            ui.add_enabled_ui(view.has_sim, |ui| {
-                let play = ui.add_enabled(!view.playing, egui::Button::new("Play"));
-                rects.play = Some(play.rect);
-                if play.clicked() {
-                    out.push(Command::Play);
-                }
-                let pause = ui.add_enabled(view.playing, egui::Button::new("Pause"));
-                rects.pause = Some(pause.rect);
-                if pause.clicked() {
-                    out.push(Command::Pause);
-                }
-                if ui
-                    .button("Step")
-                    .on_hover_text(format!("Advance {:.0} ms", STEP_DURATION_S * 1e3))
-                    .clicked()
-                {
-                    out.push(Command::Step);
-                }
-            });
-            let reset = ui.button("Reset");
-            rects.reset = Some(reset.rect);
-            if reset.clicked() {
-                out.push(Command::Reset);
-            }
-        });
-        ui.label(format!("t = {:.3} s", view.time_s));
-        ui.add(
-            egui::Slider::new(&mut s.playback_speed, PLAYBACK_SPEED_RANGE)
-                .logarithmic(true)
-                .text("speed ×"),
-        );
-        if s.mode == Mode::Adept {
-            ui.checkbox(&mut s.looping, "Loop the cycle");
-            let tc = ui.add(
-                egui::Slider::new(&mut s.cycle_time_s, CYCLE_TIME_RANGE_S)
-                    .text("cycle time (s)")
-                    .fixed_decimals(2),
-            );
-            if tc.drag_stopped() || (tc.changed() && !tc.dragged()) {
-                out.push(Command::CycleTimeChanged);
-            }
-            let turn = ui
-                .add(
-                    egui::Slider::new(&mut s.rotation_deg, ROTATION_RANGE_DEG)
-                        .text("plate turn (°)")
-                        .fixed_decimals(0),
-                )
-                .on_hover_text(
-                    "The plate turns by this angle α on the way from S to E and back (0 in the paper's cycle)",
-                );
-            if turn.drag_stopped() || (turn.changed() && !turn.dragged()) {
-                out.push(Command::CycleTimeChanged);
-            }
-        }
-
-        ui.separator();
-        ui.heading("Control");
-        let mut changed = false;
-        egui::ComboBox::from_label("Controller")
-            .selected_text(s.controller.label())
-            .show_ui(ui, |ui| {
-                for k in ControllerKind::ALL {
-                    changed |= ui
-                        .selectable_value(&mut s.controller, k, k.label())
-                        .changed();
-                }
-            });
-        egui::Grid::new("gains").num_columns(2).show(ui, |ui| {
-            let g = &mut s.gains;
-            changed |= labelled(
-                ui,
-                "Kp (1/s)",
-                egui::DragValue::new(&mut g.kp_per_s)
-                    .update_while_editing(false)
-                    .range(Gains::KP_RANGE_PER_S)
-                    .speed(1.0),
-            )
-            .changed();
-            ui.end_row();
-            changed |= labelled(
-                ui,
-                "Kd",
-                egui::DragValue::new(&mut g.kd)
-                    .update_while_editing(false)
-                    .range(Gains::KD_RANGE)
-                    .speed(0.05),
-            )
-            .changed();
-            ui.end_row();
-            changed |= labelled(
-                ui,
-                "Kv (N·m·s/rad)",
-                egui::DragValue::new(&mut g.kv_nm_per_rad_s)
-                    .update_while_editing(false)
-                    .range(Gains::KV_RANGE_NM_PER_RAD_S)
-                    .speed(0.1),
-            )
-            .changed();
-            ui.end_row();
-            let mut dt_ms = g.sample_period_s * 1e3;
-            let dt_range_ms = Gains::SAMPLE_PERIOD_RANGE_S;
-            if labelled(
-                ui,
-                "ΔT (ms)",
-                egui::DragValue::new(&mut dt_ms)
-                    .update_while_editing(false)
-                    .range(dt_range_ms.start() * 1e3..=dt_range_ms.end() * 1e3)
-                    .speed(0.05)
-                    .fixed_decimals(2),
-            )
-            .changed()
-            {
-                g.sample_period_s = dt_ms * 1e-3;
-                changed = true;
-            }
-            ui.end_row();
-            changed |= labelled(
-                ui,
-                "payload (kg)",
-                egui::DragValue::new(&mut s.payload_kg)
-                    .update_while_editing(false)
-                    .range(PAYLOAD_RANGE_KG)
-                    .speed(0.01),
-            )
-            .changed();
-            ui.end_row();
-        });
-        changed |= ui
-            .checkbox(
-                &mut s.saturation,
-                format!("Torque saturation ±{} N·m", view.max_torque_nm),
-            )
-            .changed();
-        if changed {
-            out.push(Command::ApplySettings);
-        }
-
-        ui.separator();
-        ui.heading("Paper runs");
-        ui.horizontal_wrapped(|ui| {
-            for p in Preset::ALL {
-                if ui
-                    .button(p.label())
-                    .on_hover_text(p.description())
-                    .clicked()
-                {
-                    out.push(Command::Preset(p));
-                }
-            }
-        });
+/// Playback speed, looping, and the Adept cycle's time and plate turn.
+pub fn playback_ui(
+    ui: &mut egui::Ui,
+    s: &mut Settings,
+    view: &ControlsView<'_>,
+    out: &mut Vec<Command>,
+) {
+    let h = view.highlight;
+    let speed = ui.add(
+        egui::Slider::new(&mut s.playback_speed, PLAYBACK_SPEED_RANGE)
+            .logarithmic(true)
+            .text("speed ×"),
+    );
+    explained(ui, speed, Control::PlaybackSpeed, h);
+    if s.mode != Mode::Adept {
+        return;
     }
+    let looping = ui.checkbox(&mut s.looping, "Loop the cycle");
+    explained(ui, looping, Control::Loop, h);
+    let tc = ui.add(
+        egui::Slider::new(&mut s.cycle_time_s, CYCLE_TIME_RANGE_S)
+            .text("cycle time Tc (s)")
+            .fixed_decimals(2),
+    );
+    let tc = explained(ui, tc, Control::CycleTime, h);
+    if tc.drag_stopped() || (tc.changed() && !tc.dragged()) {
+        out.push(Command::CycleTimeChanged);
+    }
+    let turn = ui.add(
+        egui::Slider::new(&mut s.rotation_deg, ROTATION_RANGE_DEG)
+            .text("plate turn α (°)")
+            .fixed_decimals(0),
+    );
+    let turn = explained(ui, turn, Control::PlateTurn, h);
+    if turn.drag_stopped() || (turn.changed() && !turn.dragged()) {
+        out.push(Command::CycleTimeChanged);
+    }
+}
 
-    ui.separator();
-    ui.heading("Share and export");
+/// Controller, gains, payload, saturation, the loop's stability, and Restore defaults.
+pub fn control_ui(
+    ui: &mut egui::Ui,
+    s: &mut Settings,
+    view: &ControlsView<'_>,
+    out: &mut Vec<Command>,
+) {
+    let h = view.highlight;
+    let mut changed = false;
+    let combo = egui::ComboBox::from_label("Controller")
+        .selected_text(s.controller.label())
+        .show_ui(ui, |ui| {
+            for k in ControllerKind::ALL {
+                changed |= ui
+                    .selectable_value(&mut s.controller, k, k.label())
+                    .changed();
+            }
+        })
+        .response;
+    explained(ui, combo, Control::Controller, h);
+    egui::Grid::new("gains").num_columns(2).show(ui, |ui| {
+        changed |= gains_rows(ui, s, h);
+    });
+    let saturation = ui.checkbox(
+        &mut s.saturation,
+        format!("Torque saturation ±{} N·m", view.max_torque_nm),
+    );
+    changed |= explained(ui, saturation, Control::Saturation, h).changed();
+    if changed {
+        out.push(Command::ApplySettings);
+    }
+    stability_ui(ui, view.stability);
+    let restore = ui.button("Restore defaults");
+    if explained(ui, restore, Control::RestoreDefaults, h).clicked() {
+        out.push(Command::RestoreDefaults);
+    }
+}
+
+/// Kp, Kd, Kv, ΔT and the payload, one grid row each. Returns whether one changed.
+fn gains_rows(ui: &mut egui::Ui, s: &mut Settings, h: Option<Control>) -> bool {
+    let g = &mut s.gains;
+    let mut changed = false;
+    let mut row = |ui: &mut egui::Ui, label: &str, widget: egui::DragValue<'_>, c: Control| {
+        changed |= labelled(ui, label, widget.update_while_editing(false), c, h).changed();
+        ui.end_row();
+    };
+    row(
+        ui,
+        "Kp (1/s)",
+        egui::DragValue::new(&mut g.kp_per_s)
+            .range(Gains::KP_RANGE_PER_S)
+            .speed(1.0),
+        Control::Kp,
+    );
+    row(
+        ui,
+        "Kd",
+        egui::DragValue::new(&mut g.kd)
+            .range(Gains::KD_RANGE)
+            .speed(0.05),
+        Control::Kd,
+    );
+    row(
+        ui,
+        "Kv (N·m·s/rad)",
+        egui::DragValue::new(&mut g.kv_nm_per_rad_s)
+            .range(Gains::KV_RANGE_NM_PER_RAD_S)
+            .speed(0.1),
+        Control::Kv,
+    );
+    let mut dt_ms = g.sample_period_s * 1e3;
+    let dt_range_ms = Gains::SAMPLE_PERIOD_RANGE_S;
+    let dt_changed = labelled(
+        ui,
+        "ΔT (ms)",
+        egui::DragValue::new(&mut dt_ms)
+            .update_while_editing(false)
+            .range(dt_range_ms.start() * 1e3..=dt_range_ms.end() * 1e3)
+            .speed(0.05)
+            .fixed_decimals(2),
+        Control::SamplePeriod,
+        h,
+    )
+    .changed();
+    ui.end_row();
+    if dt_changed {
+        g.sample_period_s = dt_ms * 1e-3;
+        changed = true;
+    }
+    changed |= labelled(
+        ui,
+        "payload (kg)",
+        egui::DragValue::new(&mut s.payload_kg)
+            .update_while_editing(false)
+            .range(PAYLOAD_RANGE_KG)
+            .speed(0.01),
+        Control::Payload,
+        h,
+    )
+    .changed();
+    ui.end_row();
+    changed
+}
+
+/// A warning before Play when the sampled loop will ring, chatter or diverge.
+fn stability_ui(ui: &mut egui::Ui, stability: Option<&h4_core::LoopStability>) {
+    let Some(st) = stability else {
+        return;
+    };
+    let (colour, verdict) = match st.verdict {
+        LoopVerdict::Stable => return,
+        LoopVerdict::Marginal => (
+            AMBER,
+            "Barely stable: expect ringing, and chatter at the torque limit.",
+        ),
+        LoopVerdict::Unstable => (
+            RED,
+            "Unstable: the run will chatter at the torque limit or diverge.",
+        ),
+    };
+    let mut text = format!("{verdict} (|λ| = {:.2} per sample)", st.spectral_radius);
+    if let Some(cause) = &st.cause {
+        text.push(' ');
+        text.push_str(&crate::app::sentence(&cause.to_string()));
+    }
+    ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
+}
+
+/// The paper's four runs, and the window comparing their torques.
+pub fn presets_ui(ui: &mut egui::Ui, view: &ControlsView<'_>, out: &mut Vec<Command>) {
     ui.horizontal_wrapped(|ui| {
-        if ui
-            .button("Copy link")
-            .on_hover_text("A URL with this scenario")
-            .clicked()
-        {
+        for (k, p) in Preset::ALL.into_iter().enumerate() {
+            let b = ui.button(p.label()).on_hover_text(format!(
+                "{} (key {}). Sets controller, Tc and gains; turns torque saturation off, as in the paper.",
+                p.description(),
+                k + 1
+            ));
+            if explained(ui, b, Control::PaperRun, view.highlight).clicked() {
+                out.push(Command::Preset(p));
+            }
+        }
+        let fig13 = ui.button("Fig. 13");
+        if explained(ui, fig13, Control::Fig13, view.highlight).clicked() {
+            out.push(Command::ToggleFig13);
+        }
+    });
+}
+
+/// Copy link, the run CSV (at a chosen interval) and the parameters JSON.
+pub fn share_ui(
+    ui: &mut egui::Ui,
+    s: &mut Settings,
+    view: &ControlsView<'_>,
+    out: &mut Vec<Command>,
+) {
+    let h = view.highlight;
+    ui.horizontal_wrapped(|ui| {
+        let link = ui.button("Copy link");
+        if explained(ui, link, Control::CopyLink, h).clicked() {
             out.push(Command::CopyLink);
         }
-        if ui
-            .add_enabled(view.has_sim, egui::Button::new("Run CSV"))
-            .clicked()
-        {
-            out.push(Command::ExportCsv);
-        }
-        if ui.button("Params JSON").clicked() {
+        let json = ui.button("Params JSON");
+        if explained(ui, json, Control::ParamsJson, h).clicked() {
             out.push(Command::ExportJson);
         }
     });
-    rects
+    ui.horizontal(|ui| {
+        let csv = ui.add_enabled(view.has_sim, egui::Button::new("Run CSV"));
+        if explained(ui, csv, Control::RunCsv, h).clicked() {
+            out.push(Command::ExportCsv);
+        }
+        let interval = ui.add(
+            egui::DragValue::new(&mut s.csv_interval_ms)
+                .range(CSV_INTERVAL_RANGE_MS)
+                .speed(0.2)
+                .fixed_decimals(0)
+                .suffix(" ms"),
+        );
+        explained(ui, interval, Control::CsvInterval, h);
+        ui.label("per row");
+    });
 }

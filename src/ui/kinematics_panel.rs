@@ -10,6 +10,7 @@ use h4_core::{
 };
 
 use crate::command::Command;
+use crate::help::Control;
 use crate::robot_scene::margin_colour;
 use crate::settings::Settings;
 use crate::workspace_view::WorkspaceView;
@@ -72,7 +73,7 @@ pub fn kinematics_ui(
             .show(ui, |ui| jacobian_ui(ui, cfg));
         if jacobian
             .header_response
-            .on_hover_text("The matrices of A·dX/dt = B·dθ/dt at the pose shown, live")
+            .on_hover_text(Control::ShowJacobian.tooltip())
             .clicked()
         {
             settings.views.jacobian = !settings.views.jacobian;
@@ -99,9 +100,9 @@ fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>)
         for leg in 0..4 {
             let inward = mode.0[leg] == Branch::ElbowIn;
             let text = format!("Leg {}: {}", leg + 1, if inward { "in" } else { "out" });
-            let response = ui.selectable_label(inward, text).on_hover_text(
-                "Flip this leg's elbow between out (the −√ root of eq. 2) and in (the +√ root)",
-            );
+            let response = ui
+                .selectable_label(inward, text)
+                .on_hover_text(Control::LegWorkingMode.tooltip());
             if leg == 2 {
                 leg3 = response.rect;
             }
@@ -117,18 +118,11 @@ fn working_mode_ui(ui: &mut egui::Ui, mode: WorkingMode, out: &mut Vec<Command>)
         }
     });
     ui.horizontal(|ui| {
-        for (label, mode_all, tip) in [
-            (
-                "All out",
-                WorkingMode::ELBOW_OUT,
-                "Every elbow outward: the mode the H4 is built in",
-            ),
-            (
-                "All in",
-                WorkingMode([Branch::ElbowIn; 4]),
-                "Every elbow inward (most poses then break the arm stops)",
-            ),
+        for (label, mode_all, control) in [
+            ("All out", WorkingMode::ELBOW_OUT, Control::AllOut),
+            ("All in", WorkingMode([Branch::ElbowIn; 4]), Control::AllIn),
         ] {
+            let tip = control.tooltip();
             if ui.button(label).on_hover_text(tip).clicked() && mode != mode_all {
                 out.push(Command::SetWorkingMode(mode_all));
             }
@@ -215,7 +209,7 @@ fn assembly_ui(
     out: &mut Vec<Command>,
 ) {
     ui.checkbox(show, "Show every assembly mode (forward kinematics)")
-        .on_hover_text("All plate poses that close eq. (1) for the motor angles shown: the same θ, different plates. Ghosts in the view; pick one to draw it solid.");
+        .on_hover_text(Control::ShowAssemblyModes.tooltip());
     if !*show {
         return;
     }
@@ -240,7 +234,7 @@ fn assembly_ui(
                 );
                 if ui
                     .selectable_label(i == view.assembly_pick, text)
-                    .on_hover_text("Draw this one solid")
+                    .on_hover_text(Control::AssemblyModePick.tooltip())
                     .clicked()
                 {
                     out.push(Command::PickAssemblyMode(i));
@@ -255,7 +249,7 @@ fn assembly_ui(
 
 fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {
     ui.checkbox(show, "Show velocity and force ellipsoids at the tool")
-        .on_hover_text("Velocity: every tool velocity that motor speeds |dθ/dt| ≤ 1 rad/s can give (blue). Force: every force the motors can hold with |τ| ≤ 1 N·m (orange).");
+        .on_hover_text(Control::ShowEllipsoids.tooltip());
     let Ok(t) = cfg.transmission() else {
         warn(ui, "No ellipsoids at a singularity.");
         return;
@@ -288,9 +282,7 @@ fn workspace_ui(
 ) -> egui::Rect {
     let toggle = ui
         .checkbox(show, "Show the workspace slice through the target")
-        .on_hover_text(
-            "Where the plate can be held at the target's height and α, in this working mode",
-        )
+        .on_hover_text(Control::ShowWorkspace.tooltip())
         .rect;
     if *show {
         if let Some(slice) = view.workspace.slice() {

@@ -4,37 +4,48 @@ use h4_core::Metrics;
 
 use crate::runner::CycleMetrics;
 
-fn row(ui: &mut egui::Ui, label: &str, value: String) {
-    ui.label(label);
+/// The rows' labels, each explained in the glossary ([`crate::help::meaning`]).
+const LABELS: [&str; 7] = [
+    "max |e| (mrad)",
+    "RMS e, worst (mrad)",
+    "max plate error (mm)",
+    "peak torque (N·m)",
+    "time saturated",
+    "peak speed (rad/s)",
+    "over rated speed",
+];
+
+fn label(ui: &mut egui::Ui, text: &str) {
+    let response = ui.label(text);
+    if let Some(meaning) = crate::help::meaning(text) {
+        response.on_hover_text(meaning);
+    }
+}
+
+fn row(ui: &mut egui::Ui, text: &str, value: String) {
+    label(ui, text);
     ui.monospace(value);
     ui.end_row();
 }
 
 fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+    let [max_e, rms_e, plate, torque, saturated, speed, over] = LABELS;
     egui::Grid::new(id)
         .num_columns(2)
         .striped(true)
         .show(ui, |ui| {
             row(
                 ui,
-                "max |e| (mrad)",
+                max_e,
                 format!("{:.2}", finite(m.worst_joint_error_rad() * 1e3)),
             );
             let rms = m.rms_joint_error_rad.iter().fold(0.0_f64, |a, b| a.max(*b));
-            row(
-                ui,
-                "RMS e, worst (mrad)",
-                format!("{:.2}", finite(rms * 1e3)),
-            );
-            let plate = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
-            row(
-                ui,
-                "max plate error (mm)",
-                format!("{:.2}", finite(plate * 1e3)),
-            );
+            row(ui, rms_e, format!("{:.2}", finite(rms * 1e3)));
+            let plate_max = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
+            row(ui, plate, format!("{:.2}", finite(plate_max * 1e3)));
             let peak = m.worst_torque_nm();
-            ui.label("peak torque (N·m)");
+            label(ui, torque);
             if peak > max_torque_nm {
                 // Red rather than extra text, so the panel keeps its width.
                 ui.label(
@@ -49,43 +60,82 @@ fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
             ui.end_row();
             row(
                 ui,
-                "time saturated",
+                saturated,
                 format!("{:.1} %", finite(m.saturated_fraction * 100.0)),
             );
+            row(ui, speed, format!("{:.1}", finite(m.peak_speed_rad_s)));
             row(
                 ui,
-                "peak speed (rad/s)",
-                format!("{:.1}", finite(m.peak_speed_rad_s)),
-            );
-            row(
-                ui,
-                "over rated speed",
+                over,
                 format!("{:.1} %", finite(m.over_speed_fraction * 100.0)),
             );
         });
 }
 
-pub fn metrics_ui(ui: &mut egui::Ui, metrics: &CycleMetrics, max_torque_nm: f64) {
+/// What the metrics cover, so the panel's titles say it.
+#[derive(Clone, Debug)]
+pub enum MetricsScope<'a> {
+    /// The Adept cycle: cycles complete and the one in progress, of `cycle_s`.
+    Cycle { cycle_s: f64 },
+    /// Follow-target: the current move, which started at `since_s`.
+    Move { since_s: f64 },
+    /// The run stopped at `t_s`, for `why`.
+    Halted { t_s: f64, why: &'a str },
+}
+
+pub fn metrics_ui(
+    ui: &mut egui::Ui,
+    metrics: &CycleMetrics,
+    scope: &MetricsScope<'_>,
+    max_torque_nm: f64,
+) {
     ui.heading("Metrics");
-    match &metrics.last {
-        Some(last) => {
-            ui.label(format!("Last complete cycle (#{})", metrics.completed));
-            metrics_grid(ui, "metrics_last", last, max_torque_nm);
-        }
-        None => {
-            ui.weak("No complete cycle yet.");
-        }
+    if let MetricsScope::Halted { t_s, why } = scope {
+        ui.colored_label(
+            egui::Color32::from_rgb(240, 90, 90),
+            format!("Run halted at t = {t_s:.3} s: {why}"),
+        );
     }
+    if let Some(last) = &metrics.last {
+        ui.label(format!("Last complete cycle (#{})", metrics.completed));
+        metrics_grid(ui, "metrics_last", last, max_torque_nm);
+    }
+    let done = metrics.current.simulated_s;
+    let title = match scope {
+        MetricsScope::Cycle { cycle_s } => {
+            if metrics.last.is_none() && metrics.current.steps() == 0 {
+                ui.weak("No cycle run yet: press Play.");
+            }
+            format!("Cycle in progress: {done:.2} of {cycle_s:.2} s")
+        }
+        MetricsScope::Move { since_s } => {
+            if metrics.current.steps() == 0 {
+                ui.weak("No move yet: drag the target or type a pose.");
+            }
+            format!("This move: {done:.2} s since t = {since_s:.2} s")
+        }
+        MetricsScope::Halted { .. } => format!("Before the halt: {done:.2} s"),
+    };
     if metrics.current.steps() > 0 {
         // A fixed id: the title changes every frame, and the open state must survive that.
-        egui::CollapsingHeader::new(format!(
-            "In progress ({:.2} s)",
-            metrics.current.simulated_s
-        ))
-        .id_salt("metrics_in_progress")
-        .default_open(metrics.last.is_none())
-        .show(ui, |ui| {
-            metrics_grid(ui, "metrics_current", &metrics.current, max_torque_nm);
-        });
+        egui::CollapsingHeader::new(title)
+            .id_salt("metrics_in_progress")
+            .default_open(metrics.last.is_none())
+            .show(ui, |ui| {
+                metrics_grid(ui, "metrics_current", &metrics.current, max_torque_nm);
+            });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_is_in_the_glossary() {
+        for label in LABELS {
+            assert!(crate::help::meaning(label).is_some(), "{label}");
+        }
+        assert!(crate::help::meaning("no such read-out").is_none());
     }
 }

@@ -1,7 +1,8 @@
 //! The panels around the 3D view; each emits [`crate::command::Command`]s.
 
-mod about;
 mod controls;
+mod fig13;
+mod help_window;
 mod kinematics_panel;
 mod learn;
 mod metrics_panel;
@@ -9,16 +10,15 @@ mod notices;
 mod plots;
 mod target_panel;
 
-pub use about::about_model_ui;
-pub use controls::controls_ui;
-pub use controls::ControlsView;
+pub use controls::{
+    control_ui, explained, mode_ui, playback_ui, presets_ui, section, share_ui, transport_ui,
+    ControlsView, PlaybackRects,
+};
+pub use fig13::fig13_ui;
+pub use help_window::{help_window_ui, HelpState};
 pub use kinematics_panel::{kinematics_ui, KinematicsRects, KinematicsView, MapTexture};
 pub use learn::learn_ui;
-pub use metrics_panel::metrics_ui;
-pub use notices::notice_ui;
-pub use notices::notices_ui;
-pub use notices::Notice;
-pub use plots::plots_ui;
-pub use plots::PlotsView;
-pub use target_panel::target_ui;
-pub use target_panel::TargetView;
+pub use metrics_panel::{metrics_ui, MetricsScope};
+pub use notices::{notice_ui, notices_ui, Notice};
+pub use plots::{plot_options_ui, plots_ui, PlotsView};
+pub use target_panel::{target_ui, TargetView};

@@ -2,13 +2,18 @@
 
 use crate::command::Command;
 
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Notice {
     pub text: String,
     /// Something to copy by hand (e.g. a scenario link), shown selectable under the text.
     pub detail: Option<String>,
     pub is_error: bool,
+    /// When it goes away by itself (egui time, s); `None` stays until dismissed.
+    pub expires_s: Option<f64>,
 }
+
+/// How long a notice about a setting the app changed stays up (s).
+pub const FADING_NOTICE_S: f64 = 6.0;
 
 impl Notice {
     pub fn info(text: impl Into<String>) -> Self {
@@ -16,6 +21,7 @@ impl Notice {
             text: text.into(),
             detail: None,
             is_error: false,
+            expires_s: None,
         }
     }
 
@@ -24,7 +30,21 @@ impl Notice {
             text: text.into(),
             detail: None,
             is_error: true,
+            expires_s: None,
         }
+    }
+
+    /// A note that the app changed some setting: it goes away by itself at `now_s` +
+    /// [`FADING_NOTICE_S`], fading over its last second.
+    pub fn fading(text: impl Into<String>, now_s: f64) -> Self {
+        Self {
+            expires_s: Some(now_s + FADING_NOTICE_S),
+            ..Self::info(text)
+        }
+    }
+
+    pub fn expired(&self, now_s: f64) -> bool {
+        self.expires_s.is_some_and(|t| now_s >= t)
     }
 
     #[must_use]
@@ -37,7 +57,8 @@ impl Notice {
 /// The notices, each with a Dismiss button.
 pub fn notices_ui(ui: &mut egui::Ui, notices: &[Notice], out: &mut Vec<Command>) {
     for (i, n) in notices.iter().enumerate() {
-        if notice_ui(ui, n, true) {
+        // In its own scope, so one notice's fading does not dim the next.
+        if ui.scope(|ui| notice_ui(ui, n, true)).inner {
             out.push(Command::DismissNotice(i));
         }
     }
@@ -45,6 +66,12 @@ pub fn notices_ui(ui: &mut egui::Ui, notices: &[Notice], out: &mut Vec<Command>)
 
 /// One notice, wrapped to the available width. Returns whether Dismiss was clicked.
 pub fn notice_ui(ui: &mut egui::Ui, n: &Notice, dismissable: bool) -> bool {
+    if let Some(end) = n.expires_s {
+        let left = end - ui.ctx().input(|i| i.time);
+        ui.set_opacity(left.clamp(0.0, 1.0) as f32);
+        ui.ctx()
+            .request_repaint_after(web_time::Duration::from_secs_f64(left.clamp(0.02, 0.1)));
+    }
     let (fill, stroke) = if n.is_error {
         (
             egui::Color32::from_rgb(90, 30, 30),

@@ -4,7 +4,9 @@
 use egui::Color32;
 use egui_plot::{GridInput, GridMark, HLine, Line, Plot, PlotPoints};
 
+use crate::help::Control;
 use crate::history::{History, Series};
+use crate::settings::{PlotKind, Settings, PATH_ERROR_SCALES};
 
 const MOTOR_COLORS: [Color32; 4] = [
     Color32::from_rgb(240, 110, 90),
@@ -28,11 +30,21 @@ pub struct PlotsView<'a> {
     pub follow: bool,
     pub max_torque_nm: f64,
     pub rated_speed_rad_s: f64,
+    /// The plots to draw, in order.
+    pub shown: &'a [PlotKind],
+    /// Line widths are multiplied by this (thicker when presenting).
+    pub line_scale: f32,
+    /// The x–z path plot draws the actual path with its error magnified this many times.
+    pub path_error_scale: u16,
 }
+
+/// Colours of the desired and actual path, as in the 3D view.
+pub const DESIRED_PATH: Color32 = Color32::from_rgb(230, 200, 70);
+pub const ACTUAL_PATH: Color32 = Color32::from_rgb(80, 220, 230);
 
 struct Chart<'a> {
     id: &'static str,
-    title: &'static str,
+    title: &'a str,
     unit: &'static str,
     current: &'a [Series],
     previous: Option<&'a [Series]>,
@@ -42,11 +54,12 @@ struct Chart<'a> {
     limit: Option<f64>,
 }
 
-pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
+/// The time chart of `kind` (none for the x–z path, which is not over time).
+fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
     let h = view.history;
     let p = view.previous;
-    let charts = [
-        Chart {
+    Some(match kind {
+        PlotKind::JointError => Chart {
             id: "plot_joint_error",
             title: "Motor angle error θd − θ",
             unit: "mrad",
@@ -56,7 +69,7 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
             colors: &MOTOR_COLORS,
             limit: None,
         },
-        Chart {
+        PlotKind::PlateError => Chart {
             id: "plot_plate_error",
             title: "Plate error Xd − X",
             unit: "mm",
@@ -66,7 +79,7 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
             colors: &AXIS_COLORS,
             limit: None,
         },
-        Chart {
+        PlotKind::Torque => Chart {
             id: "plot_torque",
             title: "Motor torque, dashed ±max",
             unit: "N·m",
@@ -76,7 +89,7 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
             colors: &MOTOR_COLORS,
             limit: Some(view.max_torque_nm),
         },
-        Chart {
+        PlotKind::Speed => Chart {
             id: "plot_speed",
             title: "Motor speed, dashed ±rated",
             unit: "rad/s",
@@ -86,48 +99,217 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
             colors: &MOTOR_COLORS,
             limit: Some(view.rated_speed_rad_s),
         },
-    ];
-    let latest = h.latest_t_s().unwrap_or(0.0);
+        PlotKind::PathXz => return None,
+    })
+}
+
+/// Draws the shown plots in a grid that fits the area, and `extra` (the metrics) in the cell
+/// after them. Returns each plot's rectangle, and the x–z error magnification if the user
+/// picked another.
+pub fn plots_ui(
+    ui: &mut egui::Ui,
+    view: PlotsView<'_>,
+    extra: Option<impl FnOnce(&mut egui::Ui)>,
+) -> (Vec<(PlotKind, egui::Rect)>, Option<u16>) {
+    let latest = view.history.latest_t_s().unwrap_or(0.0);
     let from = (latest - view.window_s).max(0.0);
     let to = from + view.window_s;
-    // Four charts side by side always fit the panel (a minimum width would push the fourth
-    // under the next panel on a 1024 px screen).
-    let width = ((ui.available_width() - 3.0 * ui.spacing().item_spacing.x) / 4.0).max(40.0);
-    // Measured before the row: inside a horizontal layout the available height is one row.
+    let spacing = ui.spacing().item_spacing;
+    let cells = view.shown.len() + usize::from(extra.is_some());
+    let (columns, rows) = crate::layout::plot_grid(cells, ui.available_size());
+    let width =
+        ((ui.available_width() - (columns - 1) as f32 * spacing.x) / columns as f32).max(40.0);
     // Two small text rows (title, legend) sit above each chart; the charts take the rest.
-    let row = ui
+    let text_row = ui
         .text_style_height(&egui::TextStyle::Small)
         .max(ui.spacing().interact_size.y * 0.7)
-        + ui.spacing().item_spacing.y;
-    let height = (ui.available_height() - 2.0 * row - 2.0).max(80.0);
-    ui.horizontal_top(|ui| {
-        for chart in charts {
-            ui.vertical(|ui| {
-                ui.set_width(width);
-                // One line each (truncated, full text on hover): a wrapped title would make the
-                // contents taller than the height computed above, and the panel would grow.
-                ui.add(
-                    egui::Label::new(
-                        egui::RichText::new(format!("{} ({})", chart.title, chart.unit)).small(),
-                    )
-                    .truncate(),
-                );
-                let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
-                let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
-                legend_ui(ui, &chart, &mut hidden);
-                ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
-                chart_ui(
-                    ui,
-                    &chart,
-                    &hidden,
-                    from,
-                    to,
-                    view.follow,
-                    egui::vec2(width, height),
-                );
-            });
-        }
+        + spacing.y;
+    let cell = (ui.available_height() - (rows - 1) as f32 * spacing.y) / rows as f32;
+    // Never taller than the cell: contents taller than the panel would spill over the 3D view.
+    let height = (cell - 2.0 * text_row - 2.0).max(30.0);
+    let mut rects = Vec::with_capacity(view.shown.len());
+    let mut picked_scale = None;
+    let mut extra = extra;
+    let mut cells = view.shown.iter().map(Some).chain(core::iter::once(None));
+    for _ in 0..rows {
+        ui.horizontal_top(|ui| {
+            for cell in cells.by_ref().take(columns) {
+                ui.vertical(|ui| {
+                    ui.set_width(width);
+                    let size = egui::vec2(width, height);
+                    let Some(&kind) = cell else {
+                        ui.set_max_height(cell_height(height, text_row));
+                        if let Some(extra) = extra.take() {
+                            extra(ui);
+                        }
+                        return;
+                    };
+                    let rect = match time_chart(kind, &view) {
+                        Some(chart) => {
+                            let lines = (view.follow, view.line_scale);
+                            time_chart_ui(ui, &chart, lines, from..=to, size)
+                        }
+                        None => {
+                            let (rect, scale) = path_chart_ui(ui, &view, from, size);
+                            picked_scale = picked_scale.or(scale);
+                            rect
+                        }
+                    };
+                    rects.push((kind, rect));
+                });
+            }
+        });
+    }
+    (rects, picked_scale)
+}
+
+/// A cell's whole height: the chart and its two text rows.
+fn cell_height(chart_height: f32, text_row: f32) -> f32 {
+    chart_height + 2.0 * text_row
+}
+
+/// Title, legend and chart of one time series plot over `window` (s); `follow` scrolls it
+/// with the run, `line_scale` thickens the lines. Returns the chart's rectangle.
+fn time_chart_ui(
+    ui: &mut egui::Ui,
+    chart: &Chart<'_>,
+    (follow, line_scale): (bool, f32),
+    window: core::ops::RangeInclusive<f64>,
+    size: egui::Vec2,
+) -> egui::Rect {
+    let (from, to) = (*window.start(), *window.end());
+    title_ui(ui, &format!("{} ({})", chart.title, chart.unit));
+    let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
+    let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
+    legend_ui(ui, chart, &mut hidden);
+    ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
+    chart_ui(ui, chart, &hidden, (from, to), (follow, line_scale), size)
+}
+
+/// The four motor torques of a whole run against the limit: a panel of Fig. 13.
+pub fn torque_run_ui(
+    ui: &mut egui::Ui,
+    id: &'static str,
+    title: &str,
+    history: &History,
+    max_torque_nm: f64,
+    line_scale: f32,
+    size: egui::Vec2,
+) {
+    let chart = Chart {
+        id,
+        title,
+        unit: "N·m",
+        current: &history.torque_nm,
+        previous: None,
+        names: &["τ1", "τ2", "τ3", "τ4"],
+        colors: &MOTOR_COLORS,
+        limit: Some(max_torque_nm),
+    };
+    let end = history.latest_t_s().unwrap_or(1.0);
+    time_chart_ui(ui, &chart, (false, line_scale), 0.0..=end, size);
+}
+
+/// One line (truncated, full text on hover): a wrapped title would make the contents taller
+/// than the height computed for them, and the panel would grow.
+fn title_ui(ui: &mut egui::Ui, title: &str) {
+    ui.add(egui::Label::new(egui::RichText::new(title).small()).truncate());
+}
+
+/// The paper's panel (d): desired and actual plate path in the x–z plane over the window, the
+/// actual one's error magnified so a lag of a few tenths of a millimetre shows.
+fn path_chart_ui(
+    ui: &mut egui::Ui,
+    view: &PlotsView<'_>,
+    from: f64,
+    size: egui::Vec2,
+) -> (egui::Rect, Option<u16>) {
+    let scale = view.path_error_scale;
+    let mut picked = scale;
+    title_ui(ui, "Plate path in x–z (mm)");
+    ui.horizontal(|ui| {
+        ui.spacing_mut().item_spacing.x = 6.0;
+        ui.label(egui::RichText::new("— desired").small().color(DESIRED_PATH));
+        ui.label(
+            egui::RichText::new("— actual, error ×")
+                .small()
+                .color(ACTUAL_PATH),
+        )
+        .on_hover_text(
+            "Drawn at desired − k·(desired − actual): the tracking error magnified k times",
+        );
+        egui::ComboBox::from_id_salt("path_error_scale")
+            .selected_text(egui::RichText::new(scale.to_string()).small())
+            .width(44.0)
+            .show_ui(ui, |ui| {
+                for k in PATH_ERROR_SCALES {
+                    ui.selectable_value(&mut picked, k, k.to_string());
+                }
+            })
+            .response
+            .on_hover_text(Control::PathErrorScale.tooltip());
     });
+    let max_points = (size.x * ui.ctx().pixels_per_point()).ceil().max(16.0) as usize * 2;
+    let (desired, actual) = view.history.path.since(from, f64::from(scale), max_points);
+    let width = 1.5 * view.line_scale;
+    let rect = Plot::new("plot_path_xz")
+        .width(size.x)
+        .height(size.y)
+        .allow_scroll(false)
+        .data_aspect(1.0)
+        .x_grid_spacer(nice_spacer)
+        .y_grid_spacer(nice_spacer)
+        .x_axis_formatter(tick_label)
+        .y_axis_formatter(tick_label)
+        .x_axis_label("x (mm)")
+        .y_axis_label("z (mm)")
+        .show(ui, |plot_ui| {
+            plot_ui.line(
+                Line::new("desired", PlotPoints::Owned(desired))
+                    .color(DESIRED_PATH)
+                    .width(width),
+            );
+            plot_ui.line(
+                Line::new("actual", PlotPoints::Owned(actual))
+                    .color(ACTUAL_PATH)
+                    .width(width),
+            );
+        })
+        .response
+        .rect;
+    (rect, (picked != scale).then_some(picked))
+}
+
+/// The row above the plots: overlay, time window, which plots (or, presenting, the one plot),
+/// and the x–z plot's error magnification.
+pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) {
+    ui.checkbox(&mut s.overlay_previous, "Overlay previous run")
+        .on_hover_text(Control::OverlayPrevious.tooltip());
+    ui.add(
+        egui::Slider::new(&mut s.plot_window_s, 0.2..=20.0)
+            .logarithmic(true)
+            .text("window (s)"),
+    )
+    .on_hover_text(Control::PlotWindow.tooltip());
+    if s.presentation {
+        egui::ComboBox::from_id_salt("presented_plot")
+            .selected_text(s.presented_plot.label())
+            .show_ui(ui, |ui| {
+                for kind in PlotKind::ALL {
+                    ui.selectable_value(&mut s.presented_plot, kind, kind.label());
+                }
+            })
+            .response
+            .on_hover_text(Control::PresentedPlot.tooltip());
+    } else {
+        ui.menu_button("Plots…", |ui| {
+            for kind in PlotKind::ALL {
+                ui.checkbox(&mut s.shown_plots[kind.index()], kind.label());
+            }
+        })
+        .response
+        .on_hover_text(Control::PlotSelection.tooltip());
+    }
 }
 
 /// The series names in their colours, above the chart (a legend inside it would hide the newest
@@ -135,7 +317,7 @@ pub fn plots_ui(ui: &mut egui::Ui, view: PlotsView<'_>) {
 fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
     ui.horizontal(|ui| {
         ui.set_max_width(ui.available_width());
-        ui.spacing_mut().item_spacing.x = 10.0;
+        ui.spacing_mut().item_spacing.x = 6.0;
         for ((name, color), off) in c.names.iter().zip(c.colors).zip(hidden.iter_mut()) {
             let color = if *off {
                 color.gamma_multiply(0.3)
@@ -166,11 +348,10 @@ fn chart_ui(
     ui: &mut egui::Ui,
     c: &Chart<'_>,
     hidden: &[bool; 4],
-    from: f64,
-    to: f64,
-    follow: bool,
+    (from, to): (f64, f64),
+    (follow, width): (bool, f32),
     size: egui::Vec2,
-) {
+) -> egui::Rect {
     // While following, one column per physical pixel of the chart's width; paused, every point
     // (the user may zoom in, and a paused chart is not redrawn every frame).
     let columns = (size.x * ui.ctx().pixels_per_point()).ceil().max(1.0) as usize;
@@ -180,6 +361,10 @@ fn chart_ui(
         .height(size.y)
         .allow_scroll(false)
         .y_grid_spacer(nice_spacer)
+        .y_axis_formatter(tick_label)
+        // The time window even before there is data (not egui_plot's default ±10).
+        .include_x(from)
+        .include_x(to)
         .x_axis_label("t (s)")
         .show(ui, |plot_ui| {
             if follow {
@@ -196,7 +381,7 @@ fn chart_ui(
                     plot_ui.line(
                         Line::new("", points(series))
                             .color(color.gamma_multiply(0.35))
-                            .width(1.0)
+                            .width(width)
                             .allow_hover(false),
                     );
                 }
@@ -209,7 +394,11 @@ fn chart_ui(
                 .zip(hidden)
                 .filter(|(_, off)| !**off)
             {
-                plot_ui.line(Line::new(*name, points(series)).color(*color).width(1.5));
+                plot_ui.line(
+                    Line::new(*name, points(series))
+                        .color(*color)
+                        .width(1.5 * width),
+                );
             }
             if let Some(limit) = c.limit.filter(|l| l.is_finite()) {
                 for y in [limit, -limit] {
@@ -221,7 +410,9 @@ fn chart_ui(
                     );
                 }
             }
-        });
+        })
+        .response
+        .rect
 }
 
 fn chart_points(
@@ -271,9 +462,61 @@ fn nice_spacer(input: GridInput) -> Vec<GridMark> {
         .collect()
 }
 
+/// A tick's label with as many decimals as its step needs: a 0.5 step shows "−0.5", where
+/// egui_plot's default (decimals from the rounded log of the step) shows "−0" and "−1".
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
+fn tick_label(mark: GridMark, _range: &core::ops::RangeInclusive<f64>) -> String {
+    let decimals = if mark.step_size.is_finite() && mark.step_size > 0.0 {
+        (-mark.step_size.log10() - 1e-9).ceil().clamp(0.0, 12.0) as usize
+    } else {
+        0
+    };
+    let text = format!("{:.decimals$}", mark.value);
+    // No "−0.0": a zero has no sign.
+    if text
+        .trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        text.trim_start_matches('-').to_owned()
+    } else {
+        text.replacen('-', "−", 1)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Fig. 12's motor-error axis (about ±1.2 mrad) is labelled in halves, not "0, 0, −0, −1".
+    #[test]
+    fn small_ranges_get_their_decimals() {
+        let labels = |bounds| -> Vec<String> {
+            let marks = nice_spacer(GridInput {
+                bounds,
+                base_step_size: 0.01,
+            });
+            // The labelled (major) marks: those with the largest step.
+            let major = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+            marks
+                .into_iter()
+                .filter(|m| m.step_size == major)
+                .map(|m| tick_label(m, &(bounds.0..=bounds.1)))
+                .collect()
+        };
+        assert_eq!(labels((-1.2, 1.2)), ["−1.0", "−0.5", "0.0", "0.5", "1.0"]);
+        assert_eq!(labels((-15.0, 15.0)), ["−10", "0", "10"]);
+        assert_eq!(
+            tick_label(
+                GridMark {
+                    value: 0.02,
+                    step_size: 0.01
+                },
+                &(0.0..=1.0)
+            ),
+            "0.02"
+        );
+    }
 
     #[test]
     fn nice_spacer_labels_a_small_range() {

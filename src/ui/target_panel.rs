@@ -5,6 +5,7 @@ use h4_core::{PlatePose, SingularityMeasures};
 
 use crate::command::Command;
 use crate::error::{describe, TargetError};
+use crate::help::Control;
 use crate::settings::TARGET_BOUNDS;
 
 /// What the panel shows about the robot now.
@@ -18,6 +19,8 @@ pub struct TargetView<'a> {
     pub theta: Option<DVec4>,
     pub pose: Option<PlatePose>,
     pub measures: Option<SingularityMeasures>,
+    /// The control the help points at, if any.
+    pub highlight: Option<Control>,
 }
 
 const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
@@ -40,7 +43,6 @@ pub fn target_ui(
     view: TargetView<'_>,
     out: &mut Vec<Command>,
 ) {
-    ui.heading("Target");
     let mut changed = false;
     let mut settled = true;
     egui::Grid::new("target_grid")
@@ -49,12 +51,14 @@ pub fn target_ui(
             let mut mm = [target.position.x, target.position.y, target.position.z].map(|v| v * 1e3);
             let b = &TARGET_BOUNDS;
             let ranges = [&b.x_m, &b.y_m, &b.z_m].map(|r| r.start() * 1e3..=r.end() * 1e3);
-            for ((label, v), range) in ["x (mm)", "y (mm)", "z (mm)"]
+            let controls = [Control::TargetX, Control::TargetY, Control::TargetZ];
+            for (((label, v), range), control) in ["x (mm)", "y (mm)", "z (mm)"]
                 .into_iter()
                 .zip(mm.iter_mut())
                 .zip(ranges)
+                .zip(controls)
             {
-                let name = ui.label(label);
+                let name = ui.label(label).on_hover_text(control.tooltip());
                 let r = ui
                     .add(
                         egui::DragValue::new(v)
@@ -64,11 +68,14 @@ pub fn target_ui(
                             .range(range),
                     )
                     .labelled_by(name.id);
+                let r = super::explained(ui, r, control, view.highlight);
                 changed |= r.changed();
                 settled &= !r.dragged();
                 ui.end_row();
             }
-            let name = ui.label("α (°)");
+            let name = ui
+                .label("α (°)")
+                .on_hover_text(Control::TargetAlpha.tooltip());
             let mut deg = target.alpha_rad.to_degrees();
             let r = ui
                 .add(
@@ -79,6 +86,7 @@ pub fn target_ui(
                         .range(b.alpha_rad.start().to_degrees()..=b.alpha_rad.end().to_degrees()),
                 )
                 .labelled_by(name.id);
+            let r = super::explained(ui, r, Control::TargetAlpha, view.highlight);
             changed |= r.changed();
             settled &= !r.dragged();
             ui.end_row();
@@ -110,8 +118,8 @@ pub fn target_ui(
     }
     ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
 
-    ui.separator();
-    ui.heading("Robot");
+    ui.add_space(4.0);
+    ui.strong("Robot now");
     if let Some(theta) = view.theta {
         ui.label(format!(
             "θ (°): {}  {}  {}  {}",

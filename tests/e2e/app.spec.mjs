@@ -21,14 +21,18 @@
 // same distance check that passes above fails here, so it can fail); on a third page the
 // workspace overlay, switched on, draws its outline (H4_UI `workspace_outline` > 0 and the 3D
 // view's pixels change), and switching leg 3 to elbow-in turns θ3 by over 1 rad and redraws
-// the robot; no console error.
+// the robot; at 1024×768, 1280×800, 1920×1080 and 1280×800 at 150 % browser zoom (853×533 CSS
+// px at a device pixel ratio of 1.5), Play, the 3D view, every plot and the target panel lie
+// inside the window and are big enough to use (screenshots 10-layout-*.png), and at 1024×768
+// the F key turns presentation mode on (larger text, a bigger 3D view, one plot); no console
+// error.
 //
 // Environment:
 //   H4_E2E_DIST            directory to serve (same as DIST_DIR)
 //   H4_E2E_CHROMIUM        browser binary (default /usr/bin/chromium)
 //   H4_E2E_TIMEOUT_S       budget for the first frame of each page (default 120 s; SwiftShader
 //                          is slow). Later waits are bounded too (60 s each); the whole run is
-//                          stopped after 10 minutes.
+//                          stopped after 15 minutes.
 //
 // ---------------------------------------------------------------------------------------------
 // The app side of the protocol (`H4_UI` lines, src/e2e.rs)
@@ -54,13 +58,19 @@
 //     "target": [x_m, y_m, z_m, alpha_rad],  // current target pose
 //     "widgets": {                    // screen rectangles, [x, y, w, h] in CSS pixels
 //       "play":   [x, y, w, h],       //   relative to the canvas's top-left corner
-//       "pause":  [x, y, w, h],       //   (= egui points when pixels_per_point is the
-//       "reset":  [x, y, w, h],       //   device pixel ratio, the eframe default)
+//       "pause":  [x, y, w, h],       //   (egui points times "zoom": pixels_per_point is
+//       "reset":  [x, y, w, h],       //   the device pixel ratio times the zoom)
 //       "target_handle": [x, y, w, h], // the draggable target sphere in the 3D view
 //       "view3d": [x, y, w, h],       // the 3D viewport (checked for not being blank)
 //       "leg3_mode": [x, y, w, h],    // kinematic mode: leg 3's elbow in/out button
-//       "workspace_toggle": [x, y, w, h] // kinematic mode: the workspace checkbox
+//       "workspace_toggle": [x, y, w, h], // kinematic mode: the workspace checkbox
+//       "target_panel": [x, y, w, h], // the left panel's Target section, heading to last line
+//       "plot_joint_error": [x, y, w, h], // each plot drawn, as plot_<name>: joint_error,
+//                                     //   plate_error, torque, speed, path_xz
 //     },
+//     "presentation": false,          // presentation mode on
+//     "screen": [w, h],               // the window in egui points
+//     "zoom": 1.0,                    // egui's zoom factor (text size, presentation, screen)
 //     "mode": "kinematic",            // the mode's link name
 //     "working_mode": 0,              // 0..15, bit i set: leg i+1 elbow-in
 //     "theta": [t1, t2, t3, t4],      // the motor angles drawn (rad)
@@ -599,6 +609,36 @@ const FAR_DRAG = { dx: -300, dy: 0 };
 const MIN_TARGET_MOVE_M = 0.02;
 const FOLLOW_FRAC = 0.1;
 const KINEMATIC_TOL_M = 0.5e-3;
+// The viewports of the layout steps (CSS px and device pixel ratio) and the widgets that must
+// lie inside each, with their smallest usable size (CSS px).
+const LAYOUT_VIEWPORTS = [
+  { label: '1024x768', width: 1024, height: 768, dpr: 1, present: true },
+  { label: '1280x800', width: 1280, height: 800, dpr: 1 },
+  { label: '1920x1080', width: 1920, height: 1080, dpr: 1 },
+  { label: '1280x800-at-150pct', width: 853, height: 533, dpr: 1.5 },
+];
+const ESSENTIAL = ['play', 'view3d', 'target_panel', 'plot_joint_error', 'plot_plate_error', 'plot_torque',
+  'plot_speed', 'plot_path_xz'];
+const MIN_SIZE = {
+  play: [24, 14], view3d: [320, 180], target_panel: [180, 90], plot: [110, 60],
+};
+
+/** Every widget in `names` inside the viewport and at least its minimum size; returns a note. */
+function checkLayout(s, st, vp, names) {
+  const sizes = [];
+  for (const name of names) {
+    const [x, y, w, h] = s.widgetRect(name, st);
+    assert(x >= -0.5 && y >= -0.5 && x + w <= vp.width + 0.5 && y + h <= vp.height + 0.5,
+      `at ${vp.label}, "${name}" [${x.toFixed(0)}, ${y.toFixed(0)}, ${w.toFixed(0)}, ${h.toFixed(0)}] is not inside ` +
+        `the ${vp.width}x${vp.height} window`);
+    const [minW, minH] = MIN_SIZE[name] ?? MIN_SIZE.plot;
+    assert(w >= minW && h >= minH,
+      `at ${vp.label}, "${name}" is ${w.toFixed(0)}x${h.toFixed(0)}, smaller than ${minW}x${minH}`);
+    sizes.push(`${name} ${w.toFixed(0)}x${h.toFixed(0)}`);
+  }
+  return sizes.join(', ');
+}
+
 // Adept cycle start S (h4-core AdeptCycle::new): where Reset puts the plate.
 const ADEPT_START = [-0.15, 0, -0.52, 0];
 
@@ -620,12 +660,43 @@ async function main() {
     timeout: 60_000,
   });
   const sessions = [];
-  const newSession = async (label) => {
-    const context = await browser.newContext({ viewport: VIEWPORT, deviceScaleFactor: 1 });
-    const s = new Session(await context.newPage(), label);
+  const newSession = async (label, vp = { width: VIEWPORT.width, height: VIEWPORT.height, dpr: 1 }) => {
+    if (vp.dpr === 1) {
+      const context = await browser.newContext({ viewport: { width: vp.width, height: vp.height } });
+      const s = new Session(await context.newPage(), label);
+      sessions.push(s);
+      return s;
+    }
+    // A device pixel ratio other than 1 needs a browser of its own: Playwright's emulated
+    // deviceScaleFactor leaves ResizeObserver's devicePixelContentBoxSize in CSS pixels (measured:
+    // 853 for an 853 px canvas at DPR 1.5), so eframe would size its canvas 1.5× too small —
+    // a headless artefact, not what a zoomed browser does. --force-device-scale-factor is a
+    // real HiDPI screen; the window is then sized until the page is vp.width × vp.height CSS px.
+    const zoomed = await chromium.launch({
+      executablePath: CHROMIUM,
+      headless: true,
+      args: [...CHROMIUM_ARGS.filter((a) => !a.startsWith('--window-size')),
+        `--force-device-scale-factor=${vp.dpr}`, `--window-size=${vp.width},${vp.height}`],
+      timeout: 60_000,
+    });
+    extraBrowsers.push(zoomed);
+    const context = await zoomed.newContext({ viewport: null });
+    const page = await context.newPage();
+    const inner = () => page.evaluate(() => [innerWidth, innerHeight, devicePixelRatio]);
+    const [iw, ih] = await inner();
+    const cdp = await context.newCDPSession(page);
+    const { windowId, bounds } = await cdp.send('Browser.getWindowForTarget');
+    await cdp.send('Browser.setWindowBounds', {
+      windowId, bounds: { width: bounds.width + vp.width - iw, height: bounds.height + vp.height - ih },
+    });
+    const [w2, h2, dpr] = await inner();
+    assert(Math.abs(w2 - vp.width) <= 1 && Math.abs(h2 - vp.height) <= 1 && dpr === vp.dpr,
+      `could not size the zoomed page: ${w2}x${h2} CSS px at DPR ${dpr}, wanted ${vp.width}x${vp.height} at ${vp.dpr}`);
+    const s = new Session(page, label);
     sessions.push(s);
     return s;
   };
+  const extraBrowsers = [];
   const s = await newSession('adept');
   const page = s.page;
   const tStart = Date.now();
@@ -660,7 +731,7 @@ async function main() {
       const st = await s.nextUi();
       s.checkState(st);
       assert(st.v === 1, `protocol version ${st.v}, this test reads 1`);
-      assert(st.ppp === 1, `pixels_per_point is ${st.ppp}, expected 1 (rectangles are in points)`);
+      assert(st.ppp === 1, `pixels_per_point is ${st.ppp}, expected 1 at DPR 1 and zoom 1`);
       const box = await s.canvasBox();
       for (const name of ['play', 'pause', 'reset', 'target_handle', 'view3d']) {
         const [x, y, w, h] = s.widgetRect(name, st);
@@ -682,10 +753,15 @@ async function main() {
         `3D view ${v.distinct} colours, top ${(v.topShare * 100).toFixed(1)}%; plate ${pose(st.plate)}`;
     });
 
-    // The plots panel: under the 3D view, as wide as it (egui bottom panel, ≥ 170 px high).
+    // The plots area: from the first plot's top-left to the last plot's bottom-right.
     const plotsRect = (st) => {
-      const [x, y, w, h] = s.widgetRect('view3d', st);
-      return [x, y + h + 4, w, 160];
+      const rects = Object.keys(st.widgets).filter((k) => k.startsWith('plot_')).map((k) => s.widgetRect(k, st));
+      assert(rects.length > 0, 'the app reports no plot rectangles (plot_<name>)');
+      const x0 = Math.min(...rects.map((r) => r[0]));
+      const y0 = Math.min(...rects.map((r) => r[1]));
+      const x1 = Math.max(...rects.map((r) => r[0] + r[2]));
+      const y1 = Math.max(...rects.map((r) => r[1] + r[3]));
+      return [x0, y0, x1 - x0, y1 - y0];
     };
 
     ok.play = await step('Play advances simulated time, fills the plots and moves the plate', async () => {
@@ -890,6 +966,46 @@ async function main() {
         `${st.theta[2].toFixed(3)} rad; ${(changed * 100).toFixed(2)}% of the 3D view changed`;
     });
 
+    // Lecture-hall layouts: each viewport on a page of its own; every essential widget inside
+    // the window and big enough to use. 150 % browser zoom on a 1280×800 screen is a CSS
+    // viewport of 853×533 at a device pixel ratio of 1.5 — what the browser itself does.
+    for (const vp of LAYOUT_VIEWPORTS) {
+      await step(`layout at ${vp.label}: Play, the 3D view, every plot and the target panel fit`, async () => {
+        requires({ 'page loads': ok.load });
+        const v = await newSession(`layout-${vp.label}`, vp);
+        const shot = `10-layout-${vp.label.replace(/[^0-9a-z]+/gi, '-')}.png`;
+        await v.open(base, '', null);
+        await sleep(800); // the first frames settle the panels' sizes
+        const st = await v.nextUi();
+        v.checkState(st);
+        await v.screenshot(shot);
+        assert(Math.abs(st.ppp - vp.dpr * st.zoom) < 1e-3,
+          `pixels_per_point ${st.ppp}, expected the device pixel ratio ${vp.dpr} × the zoom ${st.zoom}`);
+        const notes = checkLayout(v, st, vp, ESSENTIAL);
+        if (!vp.present) return notes;
+        // Presentation mode (key F): larger text, the 3D view bigger, one plot, Play still there.
+        // Keys reach egui while its canvas has focus: click an empty corner of the 3D view.
+        const [vx, vy, vw, vh] = v.widgetRect('view3d', st);
+        const box = await v.canvasBox();
+        await v.page.mouse.click(box.x + vx + vw - 12, box.y + vy + vh - 12);
+        await v.page.keyboard.press('f');
+        const pres = await v.waitForUi((u) => u.presentation === true, {
+          from: v.uiStates.length, what: 'presentation = true after pressing F',
+        });
+        await sleep(800);
+        const p2 = await v.nextUi();
+        await v.screenshot(shot.replace('.png', '-presenting.png'));
+        const area = (r) => r[2] * r[3];
+        const grown = area(v.widgetRect('view3d', p2)) / area(v.widgetRect('view3d', st));
+        assert(grown > 1.15, `the 3D view grew only ${grown.toFixed(2)}× in presentation mode`);
+        assert(p2.zoom > st.zoom * 1.2, `text zoom ${st.zoom} → ${p2.zoom}: not larger in presentation mode`);
+        const plots = Object.keys(p2.widgets).filter((k) => k.startsWith('plot_'));
+        assert(plots.length === 1, `presentation shows ${plots.length} plots (${plots.join(', ')}), expected one`);
+        checkLayout(v, p2, vp, ['play', 'view3d', plots[0]]);
+        return `${notes}; presenting: 3D view ×${grown.toFixed(2)}, zoom ${p2.zoom.toFixed(2)}, ${plots[0]} (frame ${pres.frame})`;
+      });
+    }
+
     await step('no console error, page error, panic or null/NaN during the run', async () => {
       await sleep(500);
       for (const x of sessions) {
@@ -900,17 +1016,18 @@ async function main() {
       return `${sessions.map((x) => `${x.label}: ${x.uiStates.length} H4_UI lines`).join(', ')}`;
     });
   } finally {
+    for (const b of extraBrowsers) await b.close().catch(() => {});
     await browser.close().catch(() => {});
     server.close();
   }
 }
 
 const hardStop = setTimeout(() => {
-  console.log('FAIL  the whole e2e run took longer than 10 minutes');
+  console.log('FAIL  the whole e2e run took longer than 15 minutes');
   results.failed++;
   console.log(`${results.passed} passed, ${results.failed} failed, ${results.skipped} skipped`);
   process.exit(1);
-}, 600_000);
+}, 900_000);
 hardStop.unref();
 
 const tRun = Date.now();

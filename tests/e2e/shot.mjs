@@ -1,5 +1,6 @@
 // Screenshots of the built app for a person to look at (not part of CI):
 //   node tests/e2e/shot.mjs OUT.png WIDTHxHEIGHT '#v=1&mode=kinematic&ws=1' [WAIT_MS] [ZOOM]
+// (WIDTHxHEIGHT in CSS px; 150 % browser zoom on a 1280×800 screen: 853x533 ... 1.5)
 // Serves dist/ on 127.0.0.1, opens the page with the link, waits, saves a PNG.
 import { createServer } from 'node:http';
 import { createReadStream, existsSync, statSync } from 'node:fs';
@@ -21,9 +22,23 @@ const server = createServer((req, res) => {
   createReadStream(file).pipe(res);
 });
 await new Promise((r) => server.listen(0, '127.0.0.1', r));
+// ZOOM ≠ 1 is a real device pixel ratio (--force-device-scale-factor), the window sized until
+// the page is WIDTH×HEIGHT CSS px: Playwright's emulated deviceScaleFactor leaves
+// ResizeObserver's device-pixel sizes in CSS px, and eframe would size its canvas wrongly.
+const dpr = Number(zoom);
 const browser = await chromium.launch({ executablePath: process.env.H4_E2E_CHROMIUM ?? '/usr/bin/chromium',
-  args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
-const page = await browser.newPage({ viewport: { width, height }, deviceScaleFactor: Number(zoom) });
+  args: ['--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    ...(dpr === 1 ? [] : [`--force-device-scale-factor=${dpr}`, `--window-size=${width},${height}`])] });
+const page = dpr === 1
+  ? await browser.newPage({ viewport: { width, height } })
+  : await (await browser.newContext({ viewport: null })).newPage();
+if (dpr !== 1) {
+  const inner = () => page.evaluate(() => [innerWidth, innerHeight]);
+  const [iw, ih] = await inner();
+  const cdp = await page.context().newCDPSession(page);
+  const { windowId, bounds } = await cdp.send('Browser.getWindowForTarget');
+  await cdp.send('Browser.setWindowBounds', { windowId, bounds: { width: bounds.width + width - iw, height: bounds.height + height - ih } });
+}
 page.on('console', (m) => { if (m.type() === 'error') console.log('console error:', m.text()); });
 await page.goto(`http://127.0.0.1:${server.address().port}/${link}`);
 await page.waitForTimeout(Number(wait));

@@ -1,0 +1,461 @@
+//! The window's layout: top bar, status bar, side panels, plots and the 3D view around them,
+//! shared out by [`crate::layout`] from the window's size.
+
+use super::*;
+use crate::help::Control;
+use crate::settings::PlotKind;
+
+impl H4App {
+    /// The whole UI; separate from [`eframe::App::ui`] so tests can drive it without a frame.
+    pub fn ui_contents(&mut self, ui: &mut egui::Ui) {
+        self.poll_copy();
+        self.apply_zoom(ui.ctx());
+        self.notices
+            .retain(|n| !n.expired(ui.ctx().input(|i| i.time)));
+        let mut widgets = WidgetRects::default();
+        let mut out = core::mem::take(&mut self.commands);
+        out.extend(crate::shortcuts::read(ui.ctx(), self.settings.presentation));
+        // The panels are not filled: the frame is cleared to their colour instead (see
+        // `clear_color`). A software rasteriser (SwiftShader) spends about as long on each pixel
+        // egui fills as on a whole clear, and the panels cover most of the window.
+        ui.visuals_mut().panel_fill = egui::Color32::TRANSPARENT;
+        let screen = ui.ctx().content_rect().size();
+        let kinematic = !self.settings.mode.is_dynamic();
+        let (controls, side) =
+            crate::layout::open_panels(screen, self.panels, self.settings.presentation, kinematic);
+        let rects = self.top_bar_ui(ui, (controls, side), &mut out);
+        widgets.play = rects.play;
+        widgets.pause = rects.pause;
+        widgets.reset = rects.reset;
+        self.status_bar_ui(ui);
+        if controls {
+            widgets.target_panel = self.controls_panel_ui(ui, &mut out);
+        }
+        if self.settings.mode.is_dynamic() {
+            if side {
+                egui::Panel::right("metrics")
+                    .resizable(true)
+                    .default_size(230.0)
+                    .min_size(230.0)
+                    .show(ui, |ui| {
+                        egui::ScrollArea::vertical().show(ui, |ui| self.metrics_ui(ui));
+                    });
+            }
+            // Without the side panel the metrics take a cell beside the plots.
+            let metrics_beside = !side && !self.settings.presentation;
+            widgets.plots = self.plots_panel_ui(ui, metrics_beside);
+        } else if side {
+            let rects = self.kinematics_panel_ui(ui, &mut out);
+            widgets.leg3_mode = rects.leg3_mode;
+            widgets.workspace_toggle = rects.workspace_toggle;
+        }
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                let (scene, handles) = self.build_scene();
+                let response =
+                    view3d::view_ui(ui, &mut self.settings.camera, &scene, &handles, self.gpu);
+                widgets.view3d = Some(response.rect);
+                widgets.target_handle = self.target_rect(&response);
+                self.label_view(ui, &response);
+                self.handle_view(&response, &mut out);
+                self.notices_over_view(ui, response.rect, &mut out);
+            });
+        self.windows_ui(ui.ctx(), &mut out);
+        for command in out {
+            self.apply(command, ui.ctx());
+        }
+        self.report(ui.ctx(), widgets);
+        self.frame_clock.stop();
+    }
+
+    /// The help and Fig. 13 windows, when open.
+    fn windows_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
+        ui::help_window_ui(ctx, &mut self.help, out);
+        if let Some(fig13) = self.fig13.as_mut() {
+            fig13.advance();
+            let mut open = true;
+            ui::fig13_ui(ctx, fig13, &mut open, self.settings.presentation);
+            if !open {
+                self.fig13 = None;
+            } else if !fig13.is_complete() {
+                ctx.request_repaint();
+            }
+        }
+    }
+
+    /// One `H4_UI` line for the browser test (when enabled).
+    fn report(&mut self, ctx: &egui::Context, widgets: WidgetRects) {
+        let plate = self.displayed().map_or(PlatePose::default(), |d| d.1);
+        self.reporter.frame(
+            ctx,
+            &UiState {
+                sim_time_s: self.runner.time_s(),
+                playing: self.runner.playing,
+                plot_points: self.runner.history.len(),
+                plate,
+                target: self.settings.target,
+                frame_cpu_ms: self.frame_clock.median_ms(),
+                mode: self.settings.mode.name(),
+                working_mode: self.settings.working_mode.index(),
+                theta: self.displayed().map_or([f64::NAN; 4], |d| d.0.to_array()),
+                target_error: self.target_error.is_some(),
+                workspace_outline: if self.settings.views.workspace {
+                    self.workspace.outline().len()
+                } else {
+                    0
+                },
+                presentation: self.settings.presentation,
+                widgets,
+            },
+        );
+    }
+
+    /// egui's zoom: the user's text size, larger while presenting. (In the browser the page's
+    /// own zoom, Ctrl + and Ctrl −, comes on top through the device pixel ratio.)
+    fn apply_zoom(&self, ctx: &egui::Context) {
+        let presenting = if self.settings.presentation {
+            PRESENTATION_ZOOM
+        } else {
+            1.0
+        };
+        let css_width = ctx.content_rect().width() * ctx.zoom_factor();
+        let screen = crate::layout::screen_zoom(css_width);
+        let zoom = self.settings.text_zoom * presenting * screen;
+        if (ctx.zoom_factor() - zoom).abs() > 1e-4 {
+            ctx.set_zoom_factor(zoom);
+        }
+    }
+
+    /// The left panel: mode, target, playback, control, the paper's runs, share and export.
+    /// Returns the target section's rectangle (for the browser test).
+    fn controls_panel_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        out: &mut Vec<Command>,
+    ) -> Option<egui::Rect> {
+        let stability = self.stability();
+        let view = ui::ControlsView {
+            playing: self.runner.playing,
+            time_s: self.runner.time_s(),
+            has_sim: self.runner.sim().is_some(),
+            max_torque_nm: self.limits().max_torque_nm,
+            stability: stability.as_ref(),
+            highlight: self.highlighted(ui.ctx()),
+        };
+        let mut target_rect = None;
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(270.0)
+            .min_size(220.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui::mode_ui(ui, &self.settings, &view, out);
+                    let top = ui.cursor().min.y;
+                    ui::section(ui, "Target", |ui| {
+                        let displayed = self.displayed();
+                        let target_view = ui::TargetView {
+                            target_error: self.target_error.as_ref(),
+                            beyond_stops: self.beyond_stops(),
+                            theta: displayed.map(|d| d.0),
+                            pose: displayed.map(|d| d.1),
+                            measures: self.measures(displayed),
+                            highlight: view.highlight,
+                        };
+                        ui::target_ui(ui, &mut self.settings.target, target_view, out);
+                    });
+                    target_rect = Some(egui::Rect::from_x_y_ranges(
+                        ui.min_rect().x_range(),
+                        top..=ui.cursor().min.y,
+                    ));
+                    if self.settings.mode.is_dynamic() {
+                        ui::section(ui, "Playback", |ui| {
+                            ui::playback_ui(ui, &mut self.settings, &view, out);
+                        });
+                        ui::section(ui, "Control", |ui| {
+                            ui::control_ui(ui, &mut self.settings, &view, out);
+                        });
+                        ui::section(ui, "Paper runs", |ui| ui::presets_ui(ui, &view, out));
+                    }
+                    ui::section(ui, "Share and export", |ui| {
+                        ui::share_ui(ui, &mut self.settings, &view, out);
+                    });
+                });
+            });
+        target_rect
+    }
+
+    /// The kinematics panel on the right (kinematic mode).
+    fn kinematics_panel_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        out: &mut Vec<Command>,
+    ) -> ui::KinematicsRects {
+        let Some(robot) = self.robot.as_ref() else {
+            return ui::KinematicsRects::default();
+        };
+        let configuration = self
+            .displayed()
+            .map(|(theta, pose)| robot.configuration(theta, &pose));
+        let assembly_mode_count = self.assembly_mode_count();
+        egui::Panel::right("kinematics")
+            .resizable(true)
+            .default_size(300.0)
+            .min_size(260.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical()
+                    .show(ui, |ui| {
+                        if let Some(progress) = self.settings.lesson {
+                            let state =
+                                configuration.as_ref().map(|c| crate::lessons::LessonState {
+                                    robot,
+                                    configuration: c,
+                                    settings: &self.settings,
+                                    assembly_mode_count,
+                                });
+                            ui::learn_ui(ui, progress, state.as_ref(), out);
+                            ui.separator();
+                        }
+                        let view = ui::KinematicsView {
+                            assembly: self.assembly.as_ref().map(|(_, m)| m),
+                            assembly_pick: self.assembly_pick,
+                            configuration: configuration.as_ref(),
+                            workspace: &self.workspace,
+                            target: self.settings.target,
+                        };
+                        ui::kinematics_ui(ui, &mut self.settings, &view, &mut self.map_texture, out)
+                    })
+                    .inner
+            })
+            .inner
+    }
+
+    /// Notices float over the top of the 3D view, so they never shrink it.
+    fn notices_over_view(&self, ui: &mut egui::Ui, view: egui::Rect, out: &mut Vec<Command>) {
+        let area = egui::Rect::from_min_size(
+            view.min + egui::vec2(8.0, 8.0),
+            egui::vec2((view.width() - 16.0).min(560.0), view.height() - 16.0),
+        );
+        let mut overlay = ui.new_child(
+            egui::UiBuilder::new()
+                .max_rect(area)
+                .layout(egui::Layout::top_down(egui::Align::Min)),
+        );
+        if let Some(err) = &self.runner.error {
+            let notice = Notice::error(self.halt_message(err));
+            ui::notice_ui(&mut overlay, &notice, false);
+        }
+        ui::notices_ui(&mut overlay, &self.notices, out);
+    }
+
+    /// Title, the transport (dynamic modes), panel toggles, presentation, text size, Learn,
+    /// Help. Wraps onto a second line in a narrow window.
+    fn top_bar_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        (controls, side): (bool, bool),
+        out: &mut Vec<Command>,
+    ) -> ui::PlaybackRects {
+        let mut rects = ui::PlaybackRects::default();
+        let highlight = self.highlighted(ui.ctx());
+        egui::Panel::top("top_bar").show(ui, |ui| {
+            ui.horizontal_wrapped(|ui| {
+                ui.label(egui::RichText::new("H4 simulator").strong().size(16.0));
+                ui.separator();
+                if self.settings.mode.is_dynamic() {
+                    let view = ui::ControlsView {
+                        playing: self.runner.playing,
+                        time_s: self.runner.time_s(),
+                        has_sim: self.runner.sim().is_some(),
+                        max_torque_nm: self.limits().max_torque_nm,
+                        stability: None,
+                        highlight,
+                    };
+                    rects = ui::transport_ui(ui, &view, out);
+                } else {
+                    ui.label(self.settings.mode.label());
+                }
+                ui.separator();
+                self.panel_toggles_ui(ui, controls, side, highlight, out);
+                ui.separator();
+                let learning = self.settings.lesson.is_some();
+                if ui
+                    .selectable_label(learning, "Learn")
+                    .on_hover_text(Control::Learn.tooltip())
+                    .clicked()
+                {
+                    let open = if learning {
+                        None
+                    } else {
+                        Some(h4_sim_first_lesson())
+                    };
+                    out.push(Command::OpenLesson(open));
+                }
+                if ui
+                    .selectable_label(self.help.open, "Help (?)")
+                    .on_hover_text(Control::Help.tooltip())
+                    .clicked()
+                {
+                    out.push(Command::ToggleHelp);
+                }
+            });
+        });
+        rects
+    }
+
+    /// Side panels, presentation mode, text size and the camera.
+    fn panel_toggles_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        controls: bool,
+        side: bool,
+        highlight: Option<Control>,
+        out: &mut Vec<Command>,
+    ) {
+        if ui
+            .selectable_label(controls, "Controls")
+            .on_hover_text(Control::ControlsPanel.tooltip())
+            .clicked()
+        {
+            self.panels.controls = Some(!controls);
+        }
+        let side_name = if self.settings.mode.is_dynamic() {
+            "Metrics"
+        } else {
+            "Kinematics"
+        };
+        if ui
+            .selectable_label(side, side_name)
+            .on_hover_text(Control::SidePanel.tooltip())
+            .clicked()
+        {
+            self.panels.side = Some(!side);
+        }
+        let present = ui.selectable_label(self.settings.presentation, "Present");
+        if ui::explained(ui, present, Control::PresentationMode, highlight).clicked() {
+            out.push(Command::TogglePresentation);
+        }
+        ui.label("Text");
+        for (label, step, control) in [
+            ("−", -1, Control::TextSmaller),
+            ("+", 1, Control::TextLarger),
+        ] {
+            if ui
+                .small_button(label)
+                .on_hover_text(control.tooltip())
+                .clicked()
+            {
+                out.push(Command::Zoom(step));
+            }
+        }
+        if ui
+            .button("Reset view")
+            .on_hover_text(Control::ResetView.tooltip())
+            .clicked()
+        {
+            self.settings.camera.reset();
+        }
+    }
+
+    fn status_bar_ui(&self, ui: &mut egui::Ui) {
+        egui::Panel::bottom("status_bar").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.label(egui::RichText::new(&self.backend).small().weak());
+                if let Some(ms) = self.frame_clock.median_ms() {
+                    ui.separator();
+                    ui.label(egui::RichText::new(format!("frame CPU: {ms:.1} ms")).small().weak())
+                        .on_hover_text("The app's own time per frame (logic, UI, plots, scene), median of the last 60 frames; drawing on the GPU is not in it");
+                }
+                if self.settings.mode.is_dynamic() {
+                    ui.separator();
+                    let cost_ms = self.runner.cost_per_sim_s * 1e3;
+                    let mut text = if cost_ms > 0.0 {
+                        format!("simulation: {cost_ms:.1} ms per simulated s")
+                    } else {
+                        "simulation: not run yet".to_owned()
+                    };
+                    if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
+                        text.push_str(&format!(
+                            " · running at {:.0} % of the requested speed",
+                            ratio * 100.0
+                        ));
+                    }
+                    ui.label(egui::RichText::new(text).small().weak());
+                }
+            });
+        });
+    }
+
+    /// The metrics of the run, titled by what they cover in this mode.
+    fn metrics_ui(&self, ui: &mut egui::Ui) {
+        let max_torque = self.limits().max_torque_nm;
+        let why = self.runner.error.as_ref().map(|e| self.halt_message(e));
+        let scope = match (&self.runner.error, why.as_deref()) {
+            (Some(h4_core::SimError::Halted { t_s, .. }), Some(why)) => {
+                ui::MetricsScope::Halted { t_s: *t_s, why }
+            }
+            _ if self.settings.mode == Mode::FollowTarget => ui::MetricsScope::Move {
+                since_s: self.runner.move_started_s,
+            },
+            _ => ui::MetricsScope::Cycle {
+                cycle_s: self.settings.cycle_time_s,
+            },
+        };
+        ui::metrics_ui(ui, &self.runner.metrics, &scope, max_torque);
+    }
+
+    /// The plots, sharing out the height left below the 3D view. Returns each plot's rectangle.
+    fn plots_panel_ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        metrics_beside: bool,
+    ) -> Vec<(PlotKind, egui::Rect)> {
+        let limits = self.limits();
+        let presenting = self.settings.presentation;
+        let height = crate::layout::plots_height(ui.available_height(), presenting);
+        let shown: Vec<PlotKind> = if presenting {
+            vec![self.settings.presented_plot]
+        } else {
+            PlotKind::ALL
+                .into_iter()
+                .filter(|k| self.settings.shown_plots[k.index()])
+                .collect()
+        };
+        egui::Panel::bottom("plots")
+            .resizable(false)
+            .exact_size(height)
+            .show(ui, |ui| {
+                ui.horizontal_wrapped(|ui| ui::plot_options_ui(ui, &mut self.settings));
+                let view = ui::PlotsView {
+                    history: &self.runner.history,
+                    previous: self
+                        .settings
+                        .overlay_previous
+                        .then_some(self.runner.previous.as_ref())
+                        .flatten(),
+                    window_s: self.settings.plot_window_s,
+                    follow: self.runner.playing,
+                    max_torque_nm: limits.max_torque_nm,
+                    rated_speed_rad_s: limits.rated_speed_rad_s,
+                    shown: &shown,
+                    line_scale: if presenting { 2.0 } else { 1.0 },
+                    path_error_scale: self.settings.path_error_scale,
+                };
+                let extra = metrics_beside.then_some(|ui: &mut egui::Ui| {
+                    ui.spacing_mut().item_spacing.y = 1.0;
+                    egui::ScrollArea::vertical()
+                        .id_salt("metrics_beside")
+                        .show(ui, |ui| self.metrics_ui(ui));
+                });
+                let (rects, path_scale) = ui::plots_ui(ui, view, extra);
+                if let Some(k) = path_scale {
+                    self.settings.path_error_scale = k;
+                }
+                rects
+            })
+            .inner
+    }
+}
+
+/// Extra zoom while presenting, on top of the user's text size.
+const PRESENTATION_ZOOM: f32 = 1.3;

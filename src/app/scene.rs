@@ -1,0 +1,193 @@
+//! What the 3D view draws (robot, ghosts, overlays, paths, target) and how drags on it move
+//! the target.
+
+use super::*;
+
+impl H4App {
+    /// Leg numbers beside the motors, over the 3D view.
+    /// Words over the 3D view: leg numbers by the motors, the axis letters, the grid's spacing.
+    pub(super) fn label_view(&self, ui: &egui::Ui, response: &ViewResponse) {
+        let painter = ui.painter_at(response.rect);
+        let camera = &self.settings.camera;
+        let text = |at: glam::Vec3, words: &str, size: f32, colour: egui::Color32| {
+            if let Some(p) = camera.project(response.rect, at) {
+                painter.text(
+                    p,
+                    egui::Align2::CENTER_CENTER,
+                    words,
+                    egui::FontId::proportional(size),
+                    colour,
+                );
+            }
+        };
+        let white = egui::Color32::from_rgb(235, 235, 240);
+        if let Some(robot) = self.robot.as_ref() {
+            for (i, leg) in robot.legs().iter().enumerate() {
+                let at = leg.motor_in_base * 1.35 + glam::DVec3::new(0.0, 0.0, 0.06);
+                text(at.as_vec3(), &format!("{}", i + 1), 18.0, white);
+            }
+        }
+        let o = robot_scene::axis_origin();
+        for (axis, letter, colour) in robot_scene::axes() {
+            text(
+                o + axis * (robot_scene::AXIS_LEN_M + 0.04),
+                letter,
+                16.0,
+                colour,
+            );
+        }
+        // Along the front edge, beside the triad.
+        let corner = o + glam::Vec3::new(0.3, -0.05, 0.0);
+        let grid = format!("grid {:.0} mm", f64::from(robot_scene::GRID_STEP_M) * 1e3);
+        text(corner, &grid, 13.0, egui::Color32::from_gray(170));
+    }
+
+    pub(super) fn build_scene(&self) -> (Scene, Vec<Handle>) {
+        let mut scene = Scene::default();
+        robot_scene::add_floor(&mut scene);
+        if let (Some(robot), Some((theta, pose))) = (self.robot.as_ref(), self.displayed()) {
+            let pose = self
+                .add_assembly_ghosts(&mut scene, robot, theta)
+                .unwrap_or(pose);
+            let rod_spacing_m = robot.params().geometry.rod_spacing_m;
+            let kinematic = self.settings.mode == Mode::Kinematic;
+            let configuration = robot.configuration(theta, &pose);
+            let tint = kinematic
+                .then(|| robot_scene::SingularityTint::of(&configuration.singularity_measures()));
+            robot_scene::add_robot(
+                &mut scene,
+                &robot.points(theta, &pose),
+                rod_spacing_m,
+                tint.as_ref(),
+            );
+            if kinematic {
+                self.add_kinematics_overlays(&mut scene, &configuration);
+            }
+        }
+        let mut handles = Vec::new();
+        if let Some(sim) = self.runner.sim() {
+            if let PlateTrajectory::Adept(cycle) = sim.trajectory() {
+                let tc = cycle.cycle_time_s();
+                let path = (0..=200).map(|k| cycle.sample(tc * f64::from(k) / 200.0).pose.position);
+                robot_scene::add_path(&mut scene, path, egui::Color32::from_rgb(230, 200, 70));
+            }
+            robot_scene::add_path(
+                &mut scene,
+                self.runner.trail.iter().copied(),
+                egui::Color32::from_rgb(80, 220, 230),
+            );
+        }
+        {
+            // Shown in every mode; dragging it in the Adept mode switches to follow-target.
+            let t = self.settings.target;
+            robot_scene::add_target(
+                &mut scene,
+                t.position,
+                t.alpha_rad,
+                self.target_error.is_none(),
+                false,
+            );
+            let c = t.position.as_vec3();
+            handles.push(Handle {
+                center: c,
+                radius: TARGET_RADIUS_M,
+            });
+            handles.push(Handle {
+                center: c + glam::Vec3::new(0.0, 0.0, HEIGHT_HANDLE_OFFSET_M),
+                radius: HEIGHT_HANDLE_RADIUS_M,
+            });
+        }
+        (scene, handles)
+    }
+
+    /// The assembly modes not picked, as ghosts; returns the picked pose (drawn solid).
+    fn add_assembly_ghosts(
+        &self,
+        scene: &mut Scene,
+        robot: &Robot,
+        theta: DVec4,
+    ) -> Option<PlatePose> {
+        let (_, Ok(modes)) = self.assembly.as_ref()? else {
+            return None;
+        };
+        let ghost = egui::Color32::from_rgb(190, 150, 255);
+        for (i, m) in modes.iter().enumerate() {
+            if i != self.assembly_pick {
+                robot_scene::add_ghost(scene, &robot.points(theta, &m.pose), ghost);
+            }
+        }
+        modes.as_slice().get(self.assembly_pick).map(|m| m.pose)
+    }
+
+    /// Ellipsoids at the tool and the workspace outline, when shown.
+    fn add_kinematics_overlays(&self, scene: &mut Scene, configuration: &h4_core::Configuration) {
+        let views = self.settings.views;
+        if views.ellipsoids {
+            if let Ok(t) = configuration.transmission() {
+                let tool = configuration.pose.position - glam::DVec3::new(0.0, 0.0, 0.085);
+                let blue = egui::Color32::from_rgb(90, 160, 255);
+                let orange = egui::Color32::from_rgb(255, 150, 60);
+                robot_scene::add_ellipsoid(
+                    scene,
+                    tool,
+                    &t.velocity,
+                    VELOCITY_ELLIPSOID_SCALE,
+                    blue,
+                );
+                robot_scene::add_ellipsoid(scene, tool, &t.force, FORCE_ELLIPSOID_SCALE, orange);
+            }
+        }
+        if views.workspace {
+            let colour = egui::Color32::from_rgb(120, 230, 140);
+            robot_scene::add_segments(scene, self.workspace.outline(), colour);
+        }
+    }
+
+    /// Screen rectangle of the target sphere (for the browser test), when it is shown.
+    pub(super) fn target_rect(&self, response: &ViewResponse) -> Option<egui::Rect> {
+        let p = self.settings.target.position.as_vec3();
+        let camera = &self.settings.camera;
+        let center = camera.project(response.rect, p)?;
+        let edge = camera.project(
+            response.rect,
+            p + glam::Vec3::new(0.0, 0.0, TARGET_RADIUS_M),
+        )?;
+        let r = (edge - center).length().max(4.0);
+        let rect = egui::Rect::from_center_size(center, egui::vec2(2.0 * r, 2.0 * r));
+        response.rect.intersects(rect).then_some(rect)
+    }
+
+    /// Turns drags and wheel turns on the target's handles into target changes.
+    pub(super) fn handle_view(&mut self, response: &ViewResponse, out: &mut Vec<Command>) {
+        let target = &mut self.settings.target;
+        if let Some(drag) = response.drag {
+            let before = *target;
+            match drag.index {
+                0 => {
+                    if let Some(hit) = drag.ray.hit_horizontal_plane(target.position.z as f32) {
+                        target.position.x = f64::from(hit.x);
+                        target.position.y = f64::from(hit.y);
+                    }
+                }
+                _ => {
+                    if let Some(z) = drag.ray.closest_z_on_vertical(target.position.as_vec3()) {
+                        let z = f64::from(z) - f64::from(HEIGHT_HANDLE_OFFSET_M);
+                        target.position.z = z;
+                    }
+                }
+            }
+            *target = TARGET_BOUNDS.clamp(*target, before);
+            if *target != before || drag.stopped {
+                out.push(Command::TargetChanged {
+                    settled: drag.stopped,
+                });
+            }
+        }
+        if let Some((_, scroll)) = response.handle_scroll {
+            let before = *target;
+            target.alpha_rad += f64::from(scroll) * 0.0015;
+            *target = TARGET_BOUNDS.clamp(*target, before);
+            out.push(Command::TargetChanged { settled: true });
+        }
+    }
+}
