@@ -6,8 +6,9 @@
 #
 # Steps: tools (scripts/install-tools.sh), fmt, clippy (native, all targets), clippy-wasm
 # (h4-core and the app for wasm32), test, doc, web (trunk build into dist/), e2e (headless
-# Chromium on dist/). It stops at the first failing step, names it, and prints the time of each
-# step. All cargo steps share one target dir (target/, or $CARGO_TARGET_DIR).
+# Chromium on dist/: the app, then offline use under a subpath). It stops at the first failing
+# step, names it, and prints the time of each step. All cargo steps share one target dir
+# (target/, or $CARGO_TARGET_DIR).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$H4_REPO"
@@ -46,7 +47,9 @@ step_cmd() {
     # Release and offline per Trunk.toml; said again here so a Trunk.toml change cannot make
     # CI download a tool.
     web) trunk build --release --offline --skip-version-check ;;
-    e2e) node tests/e2e/app.spec.mjs 2>&1 | tee -a "$results_log" ;;
+    # The app in the browser, then offline use and updates under a subpath (service worker).
+    e2e) node tests/e2e/app.spec.mjs 2>&1 | tee -a "$results_log" \
+      && node tests/e2e/offline.mjs 2>&1 | tee -a "$results_log" ;;
   esac
 }
 

@@ -35,15 +35,11 @@ impl PaperTorques {
             })
             .map(|_| history)
         });
-        self.runs.push(PaperRun {
-            title: format!(
-                "{}: {}, Tc = {} s",
-                scenario.label(),
-                scenario.title,
-                scenario.cycle_time_s
-            ),
-            torques,
-        });
+        let mut title = format!("{}: {}", scenario.label(), scenario.title);
+        if !scenario.title.contains("Tc") {
+            title.push_str(&format!(", Tc = {} s", scenario.cycle_time_s));
+        }
+        self.runs.push(PaperRun { title, torques });
     }
 
     pub fn is_complete(&self) -> bool {

@@ -188,7 +188,7 @@ fn a_paper_run_key_says_what_it_changed() {
 fn help_opens_on_the_h4_and_fig_13_draws_the_four_runs() {
     let mut h = support::harness(H4App::headless(Settings::default()));
     h.run_steps(2);
-    h.get_by_label("Help (?)").click();
+    h.get_by_label("Help").click();
     h.run_steps(4);
     h.get_by_label("The H4 robot");
     h.get_by_label("Keys").click();

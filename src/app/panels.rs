@@ -60,6 +60,7 @@ impl H4App {
                 self.label_view(ui, &response);
                 self.handle_view(&response, &mut out);
                 self.notices_over_view(ui, response.rect, &mut out);
+                self.reset_view_button(ui, response.rect);
             });
         self.windows_ui(ui.ctx(), &mut out);
         for command in out {
@@ -234,7 +235,11 @@ impl H4App {
     fn notices_over_view(&self, ui: &mut egui::Ui, view: egui::Rect, out: &mut Vec<Command>) {
         let area = egui::Rect::from_min_size(
             view.min + egui::vec2(8.0, 8.0),
-            egui::vec2((view.width() - 16.0).min(560.0), view.height() - 16.0),
+            // Left of the "Reset view" button.
+            egui::vec2(
+                (view.width() - 116.0).clamp(80.0, 560.0),
+                view.height() - 16.0,
+            ),
         );
         let mut overlay = ui.new_child(
             egui::UiBuilder::new()
@@ -292,7 +297,7 @@ impl H4App {
                     out.push(Command::OpenLesson(open));
                 }
                 if ui
-                    .selectable_label(self.help.open, "Help (?)")
+                    .selectable_label(self.help.open, "Help")
                     .on_hover_text(Control::Help.tooltip())
                     .clicked()
                 {
@@ -335,10 +340,9 @@ impl H4App {
         if ui::explained(ui, present, Control::PresentationMode, highlight).clicked() {
             out.push(Command::TogglePresentation);
         }
-        ui.label("Text");
         for (label, step, control) in [
-            ("−", -1, Control::TextSmaller),
-            ("+", 1, Control::TextLarger),
+            ("A−", -1, Control::TextSmaller),
+            ("A+", 1, Control::TextLarger),
         ] {
             if ui
                 .small_button(label)
@@ -348,11 +352,19 @@ impl H4App {
                 out.push(Command::Zoom(step));
             }
         }
-        if ui
-            .button("Reset view")
-            .on_hover_text(Control::ResetView.tooltip())
-            .clicked()
-        {
+    }
+
+    /// "Reset view" in the 3D view's top-right corner: the camera belongs to the view.
+    fn reset_view_button(&mut self, ui: &mut egui::Ui, view: egui::Rect) {
+        let size = egui::vec2(84.0, 22.0);
+        let rect = egui::Rect::from_min_size(
+            egui::pos2(view.max.x - size.x - 8.0, view.min.y + 8.0),
+            size,
+        );
+        let response = ui
+            .put(rect, egui::Button::new("Reset view"))
+            .on_hover_text(Control::ResetView.tooltip());
+        if response.clicked() {
             self.settings.camera.reset();
         }
     }
@@ -425,6 +437,13 @@ impl H4App {
             .resizable(false)
             .exact_size(height)
             .show(ui, |ui| {
+                if presenting {
+                    // Plot titles, legends and tick labels at body size, for the back row.
+                    let style = ui.style_mut();
+                    if let Some(body) = style.text_styles.get(&egui::TextStyle::Body).cloned() {
+                        style.text_styles.insert(egui::TextStyle::Small, body);
+                    }
+                }
                 ui.horizontal_wrapped(|ui| ui::plot_options_ui(ui, &mut self.settings));
                 let view = ui::PlotsView {
                     history: &self.runner.history,

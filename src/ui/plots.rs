@@ -45,6 +45,8 @@ pub const ACTUAL_PATH: Color32 = Color32::from_rgb(80, 220, 230);
 struct Chart<'a> {
     id: &'static str,
     title: &'a str,
+    /// The title where a cell has room for one line only (title and legend share it).
+    short_title: &'static str,
     unit: &'static str,
     current: &'a [Series],
     previous: Option<&'a [Series]>,
@@ -62,6 +64,7 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
         PlotKind::JointError => Chart {
             id: "plot_joint_error",
             title: "Motor angle error θd − θ",
+            short_title: "θd − θ",
             unit: "mrad",
             current: &h.joint_error_mrad,
             previous: p.map(|p| &p.joint_error_mrad[..]),
@@ -72,6 +75,7 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
         PlotKind::PlateError => Chart {
             id: "plot_plate_error",
             title: "Plate error Xd − X",
+            short_title: "Xd − X",
             unit: "mm",
             current: &h.plate_error_mm,
             previous: p.map(|p| &p.plate_error_mm[..]),
@@ -82,6 +86,7 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
         PlotKind::Torque => Chart {
             id: "plot_torque",
             title: "Motor torque, dashed ±max",
+            short_title: "τ",
             unit: "N·m",
             current: &h.torque_nm,
             previous: p.map(|p| &p.torque_nm[..]),
@@ -92,6 +97,7 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
         PlotKind::Speed => Chart {
             id: "plot_speed",
             title: "Motor speed, dashed ±rated",
+            short_title: "ω",
             unit: "rad/s",
             current: &h.speed_rad_s,
             previous: p.map(|p| &p.speed_rad_s[..]),
@@ -125,8 +131,11 @@ pub fn plots_ui(
         .max(ui.spacing().interact_size.y * 0.7)
         + spacing.y;
     let cell = (ui.available_height() - (rows - 1) as f32 * spacing.y) / rows as f32;
+    // A short cell puts title and legend on one line.
+    let one_line = cell < ONE_LINE_BELOW;
+    let header = if one_line { text_row } else { 2.0 * text_row };
     // Never taller than the cell: contents taller than the panel would spill over the 3D view.
-    let height = (cell - 2.0 * text_row - 2.0).max(30.0);
+    let height = (cell - header - 2.0).max(30.0);
     let mut rects = Vec::with_capacity(view.shown.len());
     let mut picked_scale = None;
     let mut extra = extra;
@@ -138,7 +147,7 @@ pub fn plots_ui(
                     ui.set_width(width);
                     let size = egui::vec2(width, height);
                     let Some(&kind) = cell else {
-                        ui.set_max_height(cell_height(height, text_row));
+                        ui.set_max_height(height + header);
                         if let Some(extra) = extra.take() {
                             extra(ui);
                         }
@@ -147,10 +156,10 @@ pub fn plots_ui(
                     let rect = match time_chart(kind, &view) {
                         Some(chart) => {
                             let lines = (view.follow, view.line_scale);
-                            time_chart_ui(ui, &chart, lines, from..=to, size)
+                            time_chart_ui(ui, &chart, lines, from..=to, (size, one_line))
                         }
                         None => {
-                            let (rect, scale) = path_chart_ui(ui, &view, from, size);
+                            let (rect, scale) = path_chart_ui(ui, &view, from, (size, one_line));
                             picked_scale = picked_scale.or(scale);
                             rect
                         }
@@ -163,10 +172,8 @@ pub fn plots_ui(
     (rects, picked_scale)
 }
 
-/// A cell's whole height: the chart and its two text rows.
-fn cell_height(chart_height: f32, text_row: f32) -> f32 {
-    chart_height + 2.0 * text_row
-}
+/// Cells shorter than this (points) put title and legend on one line.
+const ONE_LINE_BELOW: f32 = 150.0;
 
 /// Title, legend and chart of one time series plot over `window` (s); `follow` scrolls it
 /// with the run, `line_scale` thickens the lines. Returns the chart's rectangle.
@@ -175,13 +182,23 @@ fn time_chart_ui(
     chart: &Chart<'_>,
     (follow, line_scale): (bool, f32),
     window: core::ops::RangeInclusive<f64>,
-    size: egui::Vec2,
+    (size, one_line): (egui::Vec2, bool),
 ) -> egui::Rect {
     let (from, to) = (*window.start(), *window.end());
-    title_ui(ui, &format!("{} ({})", chart.title, chart.unit));
+    let title = format!("{} ({})", chart.title, chart.unit);
     let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
     let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
-    legend_ui(ui, chart, &mut hidden);
+    if one_line {
+        ui.horizontal(|ui| {
+            let short = format!("{} ({})", chart.short_title, chart.unit);
+            ui.label(egui::RichText::new(short).small().strong())
+                .on_hover_text(title);
+            legend_ui(ui, chart, &mut hidden);
+        });
+    } else {
+        title_ui(ui, &title);
+        legend_ui(ui, chart, &mut hidden);
+    }
     ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
     chart_ui(ui, chart, &hidden, (from, to), (follow, line_scale), size)
 }
@@ -199,6 +216,7 @@ pub fn torque_run_ui(
     let chart = Chart {
         id,
         title,
+        short_title: "τ",
         unit: "N·m",
         current: &history.torque_nm,
         previous: None,
@@ -207,7 +225,7 @@ pub fn torque_run_ui(
         limit: Some(max_torque_nm),
     };
     let end = history.latest_t_s().unwrap_or(1.0);
-    time_chart_ui(ui, &chart, (false, line_scale), 0.0..=end, size);
+    time_chart_ui(ui, &chart, (false, line_scale), 0.0..=end, (size, false));
 }
 
 /// One line (truncated, full text on hover): a wrapped title would make the contents taller
@@ -222,13 +240,20 @@ fn path_chart_ui(
     ui: &mut egui::Ui,
     view: &PlotsView<'_>,
     from: f64,
-    size: egui::Vec2,
+    (size, one_line): (egui::Vec2, bool),
 ) -> (egui::Rect, Option<u16>) {
     let scale = view.path_error_scale;
     let mut picked = scale;
-    title_ui(ui, "Plate path in x–z (mm)");
+    let title = "Plate path in x–z (mm)";
+    if !one_line {
+        title_ui(ui, title);
+    }
     ui.horizontal(|ui| {
         ui.spacing_mut().item_spacing.x = 6.0;
+        if one_line {
+            ui.label(egui::RichText::new("x–z (mm)").small().strong())
+                .on_hover_text(title);
+        }
         ui.label(egui::RichText::new("— desired").small().color(DESIRED_PATH));
         ui.label(
             egui::RichText::new("— actual, error ×")
@@ -257,7 +282,7 @@ fn path_chart_ui(
         .height(size.y)
         .allow_scroll(false)
         .data_aspect(1.0)
-        .x_grid_spacer(nice_spacer)
+        .x_grid_spacer(nice_spacer_x)
         .y_grid_spacer(nice_spacer)
         .x_axis_formatter(tick_label)
         .y_axis_formatter(tick_label)
@@ -365,6 +390,8 @@ fn chart_ui(
         // The time window even before there is data (not egui_plot's default ±10).
         .include_x(from)
         .include_x(to)
+        .x_grid_spacer(nice_spacer_x)
+        .x_axis_formatter(tick_label)
         .x_axis_label("t (s)")
         .show(ui, |plot_ui| {
             if follow {
@@ -429,27 +456,33 @@ fn chart_points(
     }
 }
 
-/// Grid lines at 1-2-5 steps with about four to six labelled values over the visible range.
+/// Grid lines at 1-2-5 steps with about four to six labelled values over the visible range,
+/// never closer than egui_plot shows labels: `min_label_steps` of its smallest grid spacing
+/// (`base_step_size`, 8 points), so a short chart still labels its lines.
 ///
 /// egui_plot's default spacer steps in powers of ten, so a short chart showing ±0.6 mrad labels
 /// only "0" (the 0.1 lines are too close to label).
-#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
-fn nice_spacer(input: GridInput) -> Vec<GridMark> {
+fn nice_marks(input: &GridInput, min_label_steps: f64) -> Vec<GridMark> {
     let (min, max) = input.bounds;
     let span = max - min;
     if !(span.is_finite() && span > 0.0) {
         return Vec::new();
     }
-    let target = span / 4.0;
+    let floor = input.base_step_size.abs() * min_label_steps;
+    let target = (span / 4.0).max(floor);
     let magnitude = 10_f64.powf(target.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
+    let step = [1.0, 2.0, 5.0, 10.0, 20.0]
         .into_iter()
         .map(|m| m * magnitude)
+        .filter(|s| *s >= floor * (1.0 - 1e-9))
         .min_by(|a, b| (a / target).ln().abs().total_cmp(&(b / target).ln().abs()))
-        .unwrap_or(magnitude);
+        .unwrap_or(10.0 * magnitude);
     let minor = step / 5.0;
     let first = (min / minor).ceil() as i64;
     let last = (max / minor).floor() as i64;
+    if last - first > 10_000 {
+        return Vec::new();
+    }
     (first..=last)
         .map(|k| {
             let value = k as f64 * minor;
@@ -460,6 +493,18 @@ fn nice_spacer(input: GridInput) -> Vec<GridMark> {
             }
         })
         .collect()
+}
+
+/// Value axis: labels at least 32 points apart (egui_plot fades them in from 20 to 30).
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
+fn nice_spacer(input: GridInput) -> Vec<GridMark> {
+    nice_marks(&input, 4.0)
+}
+
+/// Time and x axes: labels at least 80 points apart (egui_plot fades them in from 60 to 80).
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
+fn nice_spacer_x(input: GridInput) -> Vec<GridMark> {
+    nice_marks(&input, 10.0)
 }
 
 /// A tick's label with as many decimals as its step needs: a 0.5 step shows "−0.5", where
@@ -516,6 +561,19 @@ mod tests {
             ),
             "0.02"
         );
+    }
+
+    /// A chart 80 points tall showing ±1.2: labels 0.5 apart would be 17 points apart, too
+    /// close for egui_plot to draw; the step grows to 1.
+    #[test]
+    fn short_charts_keep_labels_far_enough_apart() {
+        let marks = nice_spacer(GridInput {
+            bounds: (-1.2, 1.2),
+            base_step_size: 2.4 / 80.0 * 8.0,
+        });
+        let major = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+        assert!((major - 1.0).abs() < 1e-12, "{major}");
+        assert!(major / 2.4 * 80.0 >= 32.0);
     }
 
     #[test]

@@ -367,8 +367,15 @@ class Session {
   }
 
   #error(text) {
+    if (this.closed) return; // what a page reports while it is being closed is not the app's
     this.errors.push(text);
     for (const w of this.waiters) w();
+  }
+
+  /** Closes the page; its H4_UI lines and errors so far stay. */
+  async close() {
+    this.closed = true;
+    await this.page.close().catch(() => {});
   }
 
   /** Throws when any error was seen so far. */
@@ -626,11 +633,13 @@ const MIN_SIZE = {
 /** Every widget in `names` inside the viewport and at least its minimum size; returns a note. */
 function checkLayout(s, st, vp, names) {
   const sizes = [];
+  // The page's own size where the window was sized to it (within a pixel of the viewport).
+  const [width, height] = s.inner ?? [vp.width, vp.height];
   for (const name of names) {
     const [x, y, w, h] = s.widgetRect(name, st);
-    assert(x >= -0.5 && y >= -0.5 && x + w <= vp.width + 0.5 && y + h <= vp.height + 0.5,
+    assert(x >= -0.5 && y >= -0.5 && x + w <= width + 0.5 && y + h <= height + 0.5,
       `at ${vp.label}, "${name}" [${x.toFixed(0)}, ${y.toFixed(0)}, ${w.toFixed(0)}, ${h.toFixed(0)}] is not inside ` +
-        `the ${vp.width}x${vp.height} window`);
+        `the ${width}x${height} window`);
     const [minW, minH] = MIN_SIZE[name] ?? MIN_SIZE.plot;
     assert(w >= minW && h >= minH,
       `at ${vp.label}, "${name}" is ${w.toFixed(0)}x${h.toFixed(0)}, smaller than ${minW}x${minH}`);
@@ -693,6 +702,7 @@ async function main() {
     assert(Math.abs(w2 - vp.width) <= 1 && Math.abs(h2 - vp.height) <= 1 && dpr === vp.dpr,
       `could not size the zoomed page: ${w2}x${h2} CSS px at DPR ${dpr}, wanted ${vp.width}x${vp.height} at ${vp.dpr}`);
     const s = new Session(page, label);
+    s.inner = [w2, h2];
     sessions.push(s);
     return s;
   };
@@ -969,41 +979,53 @@ async function main() {
     // Lecture-hall layouts: each viewport on a page of its own; every essential widget inside
     // the window and big enough to use. 150 % browser zoom on a 1280×800 screen is a CSS
     // viewport of 853×533 at a device pixel ratio of 1.5 — what the browser itself does.
+    // The pages so far are done: closed, so their painting does not slow the ones below (their
+    // H4_UI lines stay for the last step's checks).
+    for (const x of sessions) await x.close();
     for (const vp of LAYOUT_VIEWPORTS) {
       await step(`layout at ${vp.label}: Play, the 3D view, every plot and the target panel fit`, async () => {
         requires({ 'page loads': ok.load });
         const v = await newSession(`layout-${vp.label}`, vp);
-        const shot = `10-layout-${vp.label.replace(/[^0-9a-z]+/gi, '-')}.png`;
-        await v.open(base, '', null);
-        await sleep(800); // the first frames settle the panels' sizes
-        const st = await v.nextUi();
-        v.checkState(st);
-        await v.screenshot(shot);
-        assert(Math.abs(st.ppp - vp.dpr * st.zoom) < 1e-3,
-          `pixels_per_point ${st.ppp}, expected the device pixel ratio ${vp.dpr} × the zoom ${st.zoom}`);
-        const notes = checkLayout(v, st, vp, ESSENTIAL);
-        if (!vp.present) return notes;
-        // Presentation mode (key F): larger text, the 3D view bigger, one plot, Play still there.
-        // Keys reach egui while its canvas has focus: click an empty corner of the 3D view.
-        const [vx, vy, vw, vh] = v.widgetRect('view3d', st);
-        const box = await v.canvasBox();
-        await v.page.mouse.click(box.x + vx + vw - 12, box.y + vy + vh - 12);
-        await v.page.keyboard.press('f');
-        const pres = await v.waitForUi((u) => u.presentation === true, {
-          from: v.uiStates.length, what: 'presentation = true after pressing F',
-        });
-        await sleep(800);
-        const p2 = await v.nextUi();
-        await v.screenshot(shot.replace('.png', '-presenting.png'));
-        const area = (r) => r[2] * r[3];
-        const grown = area(v.widgetRect('view3d', p2)) / area(v.widgetRect('view3d', st));
-        assert(grown > 1.15, `the 3D view grew only ${grown.toFixed(2)}× in presentation mode`);
-        assert(p2.zoom > st.zoom * 1.2, `text zoom ${st.zoom} → ${p2.zoom}: not larger in presentation mode`);
-        const plots = Object.keys(p2.widgets).filter((k) => k.startsWith('plot_'));
-        assert(plots.length === 1, `presentation shows ${plots.length} plots (${plots.join(', ')}), expected one`);
-        checkLayout(v, p2, vp, ['play', 'view3d', plots[0]]);
-        return `${notes}; presenting: 3D view ×${grown.toFixed(2)}, zoom ${p2.zoom.toFixed(2)}, ${plots[0]} (frame ${pres.frame})`;
+        try {
+          return await checkViewport(v, vp);
+        } finally {
+          await v.close();
+        }
       });
+    }
+
+    /** Opens the app at `vp`, checks the layout (and presentation mode where asked). */
+    async function checkViewport(v, vp) {
+      const shot = `10-layout-${vp.label.replace(/[^0-9a-z]+/gi, '-')}.png`;
+      await v.open(base, '', null);
+      await sleep(800); // the first frames settle the panels' sizes
+      const st = await v.nextUi();
+      v.checkState(st);
+      await v.screenshot(shot);
+      assert(Math.abs(st.ppp - vp.dpr * st.zoom) < 1e-3,
+        `pixels_per_point ${st.ppp}, expected the device pixel ratio ${vp.dpr} × the zoom ${st.zoom}`);
+      const notes = checkLayout(v, st, vp, ESSENTIAL);
+      if (!vp.present) return notes;
+      // Presentation mode (key F): larger text, the 3D view bigger, one plot, Play still there.
+      // Keys reach egui while its canvas has focus: click an empty corner of the 3D view.
+      const [vx, vy, vw, vh] = v.widgetRect('view3d', st);
+      const box = await v.canvasBox();
+      await v.page.mouse.click(box.x + vx + vw - 12, box.y + vy + vh - 12);
+      await v.page.keyboard.press('f');
+      const pres = await v.waitForUi((u) => u.presentation === true, {
+        from: v.uiStates.length, what: 'presentation = true after pressing F',
+      });
+      await sleep(800);
+      const p2 = await v.nextUi();
+      await v.screenshot(shot.replace('.png', '-presenting.png'));
+      const area = (r) => r[2] * r[3];
+      const grown = area(v.widgetRect('view3d', p2)) / area(v.widgetRect('view3d', st));
+      assert(grown > 1.15, `the 3D view grew only ${grown.toFixed(2)}× in presentation mode`);
+      assert(p2.zoom > st.zoom * 1.2, `text zoom ${st.zoom} → ${p2.zoom}: not larger in presentation mode`);
+      const plots = Object.keys(p2.widgets).filter((k) => k.startsWith('plot_'));
+      assert(plots.length === 1, `presentation shows ${plots.length} plots (${plots.join(', ')}), expected one`);
+      checkLayout(v, p2, vp, ['play', 'view3d', plots[0]]);
+      return `${notes}; presenting: 3D view ×${grown.toFixed(2)}, zoom ${p2.zoom.toFixed(2)}, ${plots[0]} (frame ${pres.frame})`;
     }
 
     await step('no console error, page error, panic or null/NaN during the run', async () => {
