@@ -314,7 +314,11 @@ impl H4App {
             }
             Command::Pause => self.runner.playing = false,
             Command::Step => self.runner.single_step(&self.settings),
-            Command::Reset => self.runner.reset(&self.settings),
+            // Back to the start, paused, as when the page opened.
+            Command::Reset => {
+                self.runner.reset(&self.settings);
+                self.runner.playing = false;
+            }
             Command::SetMode(mode) => self.set_mode(mode, true),
             Command::ApplySettings => self.runner.apply_settings(&self.settings),
             Command::CycleTimeChanged => {

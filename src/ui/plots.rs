@@ -125,15 +125,22 @@ pub fn plots_ui(
     let (columns, rows) = crate::layout::plot_grid(cells, ui.available_size());
     let width =
         ((ui.available_width() - (columns - 1) as f32 * spacing.x) / columns as f32).max(40.0);
-    // Two small text rows (title, legend) sit above each chart; the charts take the rest.
+    // A title and a legend row sit above each chart; the charts take the rest.
+    // The legend's clickable names are as tall as any interactive widget.
     let text_row = ui
         .text_style_height(&egui::TextStyle::Small)
-        .max(ui.spacing().interact_size.y * 0.7)
+        .max(ui.spacing().interact_size.y)
         + spacing.y;
     let cell = (ui.available_height() - (rows - 1) as f32 * spacing.y) / rows as f32;
     // A short cell puts title and legend on one line.
     let one_line = cell < ONE_LINE_BELOW;
-    let header = if one_line { text_row } else { 2.0 * text_row };
+    // Titles at body size (readable from a distance), the legend small.
+    let title_row = ui.text_style_height(&egui::TextStyle::Body) + spacing.y;
+    let header = if one_line {
+        text_row
+    } else {
+        title_row + text_row
+    };
     // Never taller than the cell: contents taller than the panel would spill over the 3D view.
     let height = (cell - header - 2.0).max(30.0);
     let mut rects = Vec::with_capacity(view.shown.len());
@@ -231,7 +238,7 @@ pub fn torque_run_ui(
 /// One line (truncated, full text on hover): a wrapped title would make the contents taller
 /// than the height computed for them, and the panel would grow.
 fn title_ui(ui: &mut egui::Ui, title: &str) {
-    ui.add(egui::Label::new(egui::RichText::new(title).small()).truncate());
+    ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate());
 }
 
 /// The paper's panel (d): desired and actual plate path in the x–z plane over the window, the
@@ -495,10 +502,11 @@ fn nice_marks(input: &GridInput, min_label_steps: f64) -> Vec<GridMark> {
         .collect()
 }
 
-/// Value axis: labels at least 32 points apart (egui_plot fades them in from 20 to 30).
+/// Value axis: labels at least 24 points apart (egui_plot fades them in from 20 to 30), so a
+/// ±14 N·m chart 76 points tall still reads −10, 0, 10.
 #[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
 fn nice_spacer(input: GridInput) -> Vec<GridMark> {
-    nice_marks(&input, 4.0)
+    nice_marks(&input, 3.0)
 }
 
 /// Time and x axes: labels at least 80 points apart (egui_plot fades them in from 60 to 80).
@@ -573,7 +581,7 @@ mod tests {
         });
         let major = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
         assert!((major - 1.0).abs() < 1e-12, "{major}");
-        assert!(major / 2.4 * 80.0 >= 32.0);
+        assert!(major / 2.4 * 80.0 >= 24.0);
     }
 
     #[test]

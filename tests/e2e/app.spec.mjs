@@ -805,7 +805,8 @@ async function main() {
       assert(newPoints >= 100, `the plots got only ${newPoints} points for ${dt.toFixed(3)} s of simulation`);
       assert(maxMove > 0.02, `the plate moved only ${mm(maxMove)} in ${dt.toFixed(3)} s of the Adept cycle`);
       await s.screenshot('02-playing.png');
-      const changed = changedShare(plotsBefore, await s.rectShot(plotsRect(after), '02-plots-playing.png'));
+      // The same rectangle as before (the plots' own rectangles shift as tick labels appear).
+      const changed = changedShare(plotsBefore, await s.rectShot(plotsRect(before), '02-plots-playing.png'));
       assert(changed > 0.005, `the plots look the same as before Play (${(changed * 100).toFixed(2)}% of pixels changed)`);
       s.assertNoErrors();
       return `sim time ${before.sim_time_s.toFixed(3)} → ${after.sim_time_s.toFixed(3)} s in ${wallS.toFixed(1)} s ` +
