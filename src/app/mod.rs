@@ -419,15 +419,21 @@ impl H4App {
         }
     }
 
-    /// Gains, controller and scenario back to the paper's; a fresh run from the cycle's start.
-    fn restore_defaults(&mut self, ctx: &egui::Context) {
-        self.settings = self.settings.with_scenario_defaults();
+    /// The robot drawn and the run started afresh from the settings (after they changed as a
+    /// whole: defaults restored, a lesson step set up).
+    fn restart_from_settings(&mut self) {
         self.kinematic = self
             .robot
             .as_ref()
             .and_then(|r| KinematicState::new(r, self.settings.target, self.settings.working_mode));
         self.runner.rebuild(&self.settings, None);
         self.refresh_target();
+    }
+
+    /// Gains, controller and scenario back to the paper's; a fresh run from the cycle's start.
+    fn restore_defaults(&mut self, ctx: &egui::Context) {
+        self.settings = self.settings.with_scenario_defaults();
+        self.restart_from_settings();
         self.tell(
             ctx,
             "Defaults restored: the paper's dynamic controller and gains, Tc = 0.84 s, no payload, torque saturation on.",
@@ -548,12 +554,7 @@ impl H4App {
             return;
         };
         (step.setup)(&mut self.settings);
-        self.kinematic = self
-            .robot
-            .as_ref()
-            .and_then(|r| KinematicState::new(r, self.settings.target, self.settings.working_mode));
-        self.runner.rebuild(&self.settings, None);
-        self.refresh_target();
+        self.restart_from_settings();
     }
 
     /// Switches elbow-in/out per leg, and says what a real robot would have to do.

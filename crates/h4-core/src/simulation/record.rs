@@ -47,10 +47,9 @@ speed1_rad_s,speed2_rad_s,speed3_rad_s,speed4_rad_s,tau1_nm,tau2_nm,tau3_nm,tau4
 tau1_d_nm,tau2_d_nm,tau3_d_nm,tau4_d_nm,x_m,y_m,z_m,alpha_rad,x_d_m,y_d_m,z_d_m,alpha_d_rad,\
 sat1,sat2,sat3,sat4,closure_error_m";
 
-    /// One CSV line matching [`Self::CSV_HEADER`].
-    pub fn csv_row(&self) -> String {
-        let mut fields: Vec<String> = vec![format!("{:.6}", self.t_s)];
-        let vecs = [
+    /// The four-vectors of a CSV row, in [`Self::CSV_HEADER`]'s order.
+    fn csv_vectors(&self) -> [DVec4; 8] {
+        [
             self.theta,
             self.theta_d,
             self.joint_error(),
@@ -59,8 +58,13 @@ sat1,sat2,sat3,sat4,closure_error_m";
             self.torque_d,
             self.pose.to_vec4(),
             self.pose_d.to_vec4(),
-        ];
-        for v in vecs {
+        ]
+    }
+
+    /// One CSV line matching [`Self::CSV_HEADER`].
+    pub fn csv_row(&self) -> String {
+        let mut fields: Vec<String> = vec![format!("{:.6}", self.t_s)];
+        for v in self.csv_vectors() {
             fields.extend(v.to_array().iter().map(|x| format!("{x:.9e}")));
         }
         fields.extend(self.saturated.iter().map(|s| u8::from(*s).to_string()));
@@ -75,17 +79,7 @@ sat1,sat2,sat3,sat4,closure_error_m";
     pub fn csv_row_readable(&self, digits: usize) -> String {
         let digits = digits.clamp(1, 17);
         let mut out = significant(self.t_s, digits.max(7));
-        let vecs = [
-            self.theta,
-            self.theta_d,
-            self.joint_error(),
-            self.theta_dot,
-            self.torque,
-            self.torque_d,
-            self.pose.to_vec4(),
-            self.pose_d.to_vec4(),
-        ];
-        for x in vecs.iter().flat_map(|v| v.to_array()) {
+        for x in self.csv_vectors().iter().flat_map(|v| v.to_array()) {
             out.push(',');
             out.push_str(&significant(x, digits));
         }
