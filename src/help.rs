@@ -35,6 +35,10 @@ pub enum Control {
     SamplePeriod,
     Payload,
     Saturation,
+    /// "Command one sample late" (the controller's computation delay).
+    ComputationDelay,
+    /// "Model knows the payload" (the dynamic controller's model).
+    ModelKnowsPayload,
     /// Any of the four paper-run buttons, Figs. 9–12.
     PaperRun,
     CopyLink,
@@ -95,7 +99,7 @@ pub enum Control {
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 49] = [
+    pub const ALL: [Self; 51] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -112,6 +116,8 @@ impl Control {
         Self::SamplePeriod,
         Self::Payload,
         Self::Saturation,
+        Self::ComputationDelay,
+        Self::ModelKnowsPayload,
         Self::PaperRun,
         Self::CopyLink,
         Self::RunCsv,
@@ -167,6 +173,8 @@ impl Control {
             Self::SamplePeriod => "ΔT",
             Self::Payload => "Payload",
             Self::Saturation => "Torque saturation",
+            Self::ComputationDelay => "One sample late",
+            Self::ModelKnowsPayload => "Model knows payload",
             Self::PaperRun => "Paper runs",
             Self::CopyLink => "Copy link",
             Self::RunCsv => "Run CSV",
@@ -247,6 +255,8 @@ impl Control {
             Self::SamplePeriod => "Controller sample period ΔT (ms), 0.1 to 20: the command is computed every ΔT and held in between; the feed-forward looks ΔT ahead (eq. 9). Paper: 1 ms.",
             Self::Payload => "Mass carried by the tool (kg), 0 to 2. It adds to the central bar's mass in eq. 4, and the dynamic controller knows it exactly.",
             Self::Saturation => "Clip every motor torque at the motor's maximum, 14 N·m, after eq. 6. The paper's runs were not clipped.",
+            Self::ComputationDelay => "The drivers get each command ω_com one sample ΔT late, as if computing it took a whole sample. The paper's controller was on time.",
+            Self::ModelKnowsPayload => "Off: the dynamic controller's model of eq. 10 assumes no payload while the plate carries one. The paper's model knew it exactly.",
             Self::PaperRun => "One of the paper's four runs (Figs. 9–12): its controller and Tc, with the paper's gains, no payload and no torque limit.",
             Self::CopyLink => "Copy a web address that opens this scenario as it is now.",
             Self::RunCsv => "Save the recorded run as a CSV table: time, motor angles, errors, speeds, torques and plate pose.",
@@ -492,6 +502,7 @@ pub const ABOUT_H4: &[Section] = &[
             Control::Kv,
             Control::SamplePeriod,
             Control::Saturation,
+            Control::ComputationDelay,
         ],
     },
     Section {
@@ -526,6 +537,7 @@ pub const ABOUT_H4: &[Section] = &[
             Control::Controller,
             Control::Kv,
             Control::Payload,
+            Control::ModelKnowsPayload,
             Control::PaperRun,
             Control::Fig13,
         ],

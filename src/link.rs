@@ -2,7 +2,8 @@
 //!
 //! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0&rot_deg=0`
 //! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in; `rot_deg`: the plate's turn
-//! during the Adept transfer), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
+//! during the Adept transfer), then `&late=0&model_payload=1` (commands one sample late; the
+//! dynamic model knows the payload), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
 //! slice, ellipsoids, assembly modes, Jacobian panel) and, while a lesson is open,
 //! `&lesson=L.S` (lesson L, step S, from 0).
 //! Every key is optional except `v`; a link with an unknown key, a bad number or an
@@ -65,6 +66,11 @@ pub fn encode(s: &Settings) -> String {
         s.working_mode.index(),
         s.rotation_deg,
     );
+    link.push_str(&format!(
+        "&late={}&model_payload={}",
+        u8::from(s.computation_delay),
+        u8::from(s.model_knows_payload)
+    ));
     let v = &s.views;
     link.push_str(&format!(
         "&ws={}&ell={}&asm={}&jac={}",
@@ -178,6 +184,8 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
                     in_range(key, value, &ms(Gains::SAMPLE_PERIOD_RANGE_S))? * 1e-3
             }
             "sat" => s.saturation = flag(key, value)?,
+            "late" => s.computation_delay = flag(key, value)?,
+            "model_payload" => s.model_knows_payload = flag(key, value)?,
             "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
             "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,
             "rot_deg" => s.rotation_deg = in_range(key, value, &ROTATION_RANGE_DEG)?,

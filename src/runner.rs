@@ -39,6 +39,8 @@ pub fn params_and_config(s: &Settings) -> (Params, SimConfig) {
         gains: s.gains,
         saturation: s.saturation,
         working_mode: s.working_mode,
+        computation_delay: s.computation_delay,
+        model_payload_kg: (!s.model_knows_payload).then_some(0.0),
         ..SimConfig::default()
     };
     (params, config)
@@ -343,6 +345,29 @@ impl Runner {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_controller_timing_and_model_settings_reach_the_simulation() {
+        let (_, paper) = params_and_config(&Settings::default());
+        assert!(!paper.computation_delay);
+        assert_eq!(
+            paper.model_payload_kg, None,
+            "the paper's model knows the payload"
+        );
+        let settings = Settings {
+            computation_delay: true,
+            model_knows_payload: false,
+            payload_kg: 1.5,
+            ..Settings::default()
+        };
+        let (params, config) = params_and_config(&settings);
+        assert!(config.computation_delay);
+        assert_eq!(config.model_payload_kg, Some(0.0));
+        assert!(
+            (params.inertia.payload_kg - 1.5).abs() < 1e-12,
+            "the plate still carries it"
+        );
+    }
 
     /// An hour of simulated Adept cycling, as a classroom PC left playing: every buffer stays
     /// within its bound and the run neither halts nor drifts out of step with the cycle.

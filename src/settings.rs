@@ -121,6 +121,10 @@ pub struct Settings {
     pub working_mode: WorkingMode,
     /// Clip motor torques at the motor limit (`limits.max_torque_nm`).
     pub saturation: bool,
+    /// The drivers get each command one controller sample late.
+    pub computation_delay: bool,
+    /// The dynamic controller's model knows the payload (else it assumes none).
+    pub model_knows_payload: bool,
     pub payload_kg: f64,
     pub cycle_time_s: f64,
     /// Turn of the plate from S to E in the Adept cycle (°; 0 in the paper).
@@ -238,6 +242,8 @@ impl Default for Settings {
             gains: Gains::PAPER,
             working_mode: WorkingMode::ELBOW_OUT,
             saturation: true,
+            computation_delay: false,
+            model_knows_payload: true,
             payload_kg: 0.0,
             cycle_time_s: 0.84,
             rotation_deg: 0.0,

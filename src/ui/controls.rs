@@ -194,6 +194,12 @@ pub fn control_ui(
         format!("Torque saturation ±{} N·m", view.max_torque_nm),
     );
     changed |= explained(ui, saturation, Control::Saturation, h).changed();
+    let late = ui.checkbox(&mut s.computation_delay, "Command one sample late");
+    changed |= explained(ui, late, Control::ComputationDelay, h).changed();
+    if s.controller == ControllerKind::Dynamic {
+        let knows = ui.checkbox(&mut s.model_knows_payload, "Model knows the payload");
+        changed |= explained(ui, knows, Control::ModelKnowsPayload, h).changed();
+    }
     if changed {
         out.push(Command::ApplySettings);
     }

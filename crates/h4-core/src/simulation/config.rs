@@ -32,6 +32,12 @@ pub struct SimConfig {
     pub integrator: Integrator,
     pub plant: PlantOptions,
     pub working_mode: WorkingMode,
+    /// The drivers get each velocity command one controller sample late, as when computing it
+    /// takes a whole ΔT (off in the paper).
+    pub computation_delay: bool,
+    /// The payload (kg) the dynamic controller's simplified model assumes; `None`: the true one
+    /// (the paper's case: the model knows the payload exactly).
+    pub model_payload_kg: Option<f64>,
 }
 
 impl Default for SimConfig {
@@ -44,6 +50,8 @@ impl Default for SimConfig {
             integrator: Integrator::Rk4,
             plant: PlantOptions::default(),
             working_mode: WorkingMode::ELBOW_OUT,
+            computation_delay: false,
+            model_payload_kg: None,
         }
     }
 }
@@ -107,10 +115,26 @@ impl SimConfig {
         }
     }
 
-    /// Gains in range; the plant step in range, dividing ΔT, and stable for the drive. Returns
-    /// the step.
+    /// Payloads the controller's model may assume (kg), as the plant's own.
+    pub const MODEL_PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=100.0;
+
+    /// The parameters the controller's simplified model is built from: the robot's, with the
+    /// payload it assumes.
+    pub fn model_params(&self, params: &Params) -> Params {
+        let mut model = params.clone();
+        if let Some(kg) = self.model_payload_kg {
+            model.inertia.payload_kg = kg;
+        }
+        model
+    }
+
+    /// Gains in range; the plant step in range, dividing ΔT, and stable for the drive; the
+    /// model's payload finite and in range. Returns the step.
     pub fn validate(&self, params: &Params) -> Result<f64, SimError> {
         self.gains.validate()?;
+        if let Some(kg) = self.model_payload_kg {
+            crate::params::check_in("config.model_payload_kg", kg, &Self::MODEL_PAYLOAD_RANGE_KG)?;
+        }
         let range = &Self::PLANT_STEP_RANGE_S;
         let period = self.gains.sample_period_s;
         let max_s = period.min(*range.end());

@@ -47,6 +47,8 @@ pub struct Simulation {
     time_s: f64,
     next_sample_s: f64,
     command: DVec4,
+    /// With a computation delay: the command computed at the last sample, applied at the next.
+    pending_command: Option<DVec4>,
     torque_d: DVec4,
     /// θd between the last controller sample and the next.
     reference_segment: Option<JointInterpolant>,
@@ -70,7 +72,7 @@ impl Simulation {
             .joint_reference(&trajectory.sample(0.0), config.working_mode)
             .map_err(|source| SimError::Unreachable { t_s: 0.0, source })?;
         let plant = Plant::new(robot.params(), config.plant);
-        let model = SimplifiedModel::new(robot.params());
+        let model = SimplifiedModel::new(&config.model_params(robot.params()));
         let state = PlantState {
             theta: start.theta,
             theta_dot: DVec4::ZERO,
@@ -89,6 +91,7 @@ impl Simulation {
             time_s: 0.0,
             next_sample_s: 0.0,
             command: DVec4::ZERO,
+            pending_command: None,
             torque_d: DVec4::ZERO,
             reference_segment: None,
             next_reference: None,
@@ -181,6 +184,12 @@ impl Simulation {
         if config.plant != self.config.plant {
             self.plant = Plant::new(self.robot.params(), config.plant);
         }
+        if config.model_payload_kg != self.config.model_payload_kg {
+            self.model = SimplifiedModel::new(&config.model_params(self.robot.params()));
+        }
+        if !config.computation_delay {
+            self.pending_command = None;
+        }
         if config.gains.sample_period_s != self.config.gains.sample_period_s {
             self.next_sample_s = self
                 .next_sample_s
@@ -203,7 +212,7 @@ impl Simulation {
         let plant_dt_s = self.config.validate(robot.params())?;
         check_reachable(&robot, &self.trajectory, self.config.working_mode)?;
         self.plant = Plant::new(robot.params(), self.config.plant);
-        self.model = SimplifiedModel::new(robot.params());
+        self.model = SimplifiedModel::new(&self.config.model_params(robot.params()));
         self.robot = robot;
         self.plant_dt_s = plant_dt_s;
         self.next_reference = None;
@@ -257,7 +266,15 @@ impl Simulation {
             theta: self.state.theta,
             theta_dot: self.state.theta_dot,
         };
-        self.command = velocity_command(self.config.controller, &gains, &input);
+        let computed = velocity_command(self.config.controller, &gains, &input);
+        self.command = if self.config.computation_delay {
+            // The drivers get what the last sample computed (at the first sample: nothing new).
+            self.pending_command
+                .replace(computed)
+                .unwrap_or(self.command)
+        } else {
+            computed
+        };
         Ok(())
     }
 
