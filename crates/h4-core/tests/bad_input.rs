@@ -2,9 +2,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use h4_core::{
-    run_cycle, AdeptCycle, ControllerKind, DVec3, Gains, HaltReason, IkError, Params, ParamsError,
-    PlantStep, PlatePose, PlateTrajectory, ReferenceError, Robot, SimConfig, SimError, Simulation,
-    SingularityError, StepFailure, TrajectoryError, WorkingMode,
+    run_cycle, run_cycle_outcome, AdeptCycle, ControllerKind, DVec3, Gains, HaltReason, IkError,
+    Params, ParamsError, PlantStep, PlatePose, PlateTrajectory, ReferenceError, Robot, SimConfig,
+    SimError, Simulation, SingularityError, StepFailure, TrajectoryError, WorkingMode,
 };
 
 fn adept_sim() -> Simulation {
@@ -134,6 +134,47 @@ fn unstable_gains_stop_the_run_with_a_reason() {
         }
         other => panic!("unexpected {other:?}"),
     }
+}
+
+/// The same unstable run through `run_cycle_outcome`: not an error but an outcome with the
+/// halt `run_cycle` reports and the metrics of the steps before it.
+#[test]
+fn a_halted_run_keeps_its_metrics_up_to_the_halt() {
+    let config = SimConfig {
+        controller: ControllerKind::Pd,
+        gains: Gains {
+            kp_per_s: 3000.0,
+            kd: 0.0,
+            ..Gains::PAPER
+        },
+        saturation: false,
+        ..SimConfig::default()
+    };
+    let cycle = AdeptCycle::new(0.84).unwrap();
+    let err = run_cycle(Params::default(), config, cycle, |_| {}).unwrap_err();
+    let mut records = 0usize;
+    let outcome = run_cycle_outcome(Params::default(), config, cycle, |_| records += 1).unwrap();
+    assert_eq!(outcome.halt.as_ref(), Some(&err));
+    let SimError::Halted { t_s, .. } = err else {
+        panic!("unexpected {err:?}");
+    };
+    let m = &outcome.metrics;
+    // The rest record, then one per completed step; the halting step is not in the metrics.
+    assert_eq!(records as u64, m.steps() + 1);
+    assert!(
+        m.simulated_s > 0.0 && m.simulated_s < t_s,
+        "{} vs {t_s}",
+        m.simulated_s
+    );
+    assert!(m.worst_joint_error_rad().is_finite() && m.worst_torque_nm().is_finite());
+    // A run that does not halt gives what run_cycle gives.
+    let fine = SimConfig::default();
+    let outcome = run_cycle_outcome(Params::default(), fine, cycle, |_| {}).unwrap();
+    assert_eq!(outcome.halt, None);
+    assert_eq!(
+        outcome.metrics,
+        run_cycle(Params::default(), fine, cycle, |_| {}).unwrap()
+    );
 }
 
 /// The Adept cycle with Kp = 5000 s⁻¹ and Kd = 0: far past the stable range at ΔT = 1 ms.

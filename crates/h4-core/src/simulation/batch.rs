@@ -13,15 +13,43 @@ pub struct RunReport {
     pub metrics: Metrics,
 }
 
+/// A cycle that ran to its end or stopped part-way.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CycleOutcome {
+    /// Over the steps that completed: the whole cycle, or up to the halt.
+    pub metrics: Metrics,
+    /// Why and when the run stopped early ([`SimError::Halted`]), if it did.
+    pub halt: Option<SimError>,
+}
+
 /// Runs one Adept cycle from rest at its first point, no prior torque, and hands every record
 /// (the initial rest state first, then each plant step) to `on_record`; memory does not grow
 /// with the run's length. Metrics cover the whole cycle.
+///
+/// A run that halts (the closed loop went unstable, an arm hit its stop) is an error; see
+/// [`run_cycle_outcome`] for the metrics up to the halt.
 pub fn run_cycle(
     params: Params,
     config: SimConfig,
     cycle: AdeptCycle,
-    mut on_record: impl FnMut(&StepRecord),
+    on_record: impl FnMut(&StepRecord),
 ) -> Result<Metrics, SimError> {
+    let outcome = run_cycle_outcome(params, config, cycle, on_record)?;
+    match outcome.halt {
+        Some(halt) => Err(halt),
+        None => Ok(outcome.metrics),
+    }
+}
+
+/// [`run_cycle`], but a run that halts is not an error: the outcome carries the metrics over
+/// the steps before the halt and the halt itself. Errors are only those that keep the run from
+/// starting (parameters, configuration, an unreachable trajectory).
+pub fn run_cycle_outcome(
+    params: Params,
+    config: SimConfig,
+    cycle: AdeptCycle,
+    mut on_record: impl FnMut(&StepRecord),
+) -> Result<CycleOutcome, SimError> {
     cycle.validate()?;
     let mut sim = Simulation::new(params, config, PlateTrajectory::Adept(cycle))?;
     let rated = sim.params().limits.rated_speed_rad_s;
@@ -31,11 +59,24 @@ pub fn run_cycle(
     on_record(sim.last_record());
     let mut metrics = Metrics::default();
     for _ in 0..steps {
-        let r = sim.step()?;
-        metrics.add(r, dt, rated);
-        on_record(r);
+        match sim.step() {
+            Ok(r) => {
+                metrics.add(r, dt, rated);
+                on_record(r);
+            }
+            // Every error of a running simulation is its halt (`Simulation::step`).
+            Err(halt) => {
+                return Ok(CycleOutcome {
+                    metrics,
+                    halt: Some(halt),
+                })
+            }
+        }
     }
-    Ok(metrics)
+    Ok(CycleOutcome {
+        metrics,
+        halt: None,
+    })
 }
 
 /// [`run_cycle`] keeping every `record_every`-th step (1 keeps all) in memory, plus the
