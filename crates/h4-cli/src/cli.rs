@@ -68,6 +68,43 @@ pub enum Command {
     },
     /// A slice of the workspace: which plate positions can be held, and how well.
     Workspace(WorkspaceArgs),
+    /// Run the Adept cycle over a grid of gains (Kp × Kd × Kv × ΔT) on every core
+    ///
+    /// Each LIST is comma-separated values (`50,100,200`) or `start:stop:count` (count values
+    /// from start to stop inclusive). Rows come kp outermost, then kd, kv, and ΔT innermost;
+    /// each has `kp`, `kd`, `kv`, `sample_period_s`, every key of `h4 run --summary-json`, and
+    /// `halted`: null, or why the run stopped (its metrics then cover the steps before the halt).
+    /// At most 10 000 runs; a gain out of range is refused before any run. The runs share the
+    /// cores (rayon); a progress bar shows on stderr when it is a terminal.
+    #[command(verbatim_doc_comment)]
+    Sweep(SweepArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[arg(long, value_enum)]
+    pub controller: ControllerArg,
+    /// Position gains Kp (1/s): LIST.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub kp: String,
+    /// Velocity gains Kd: LIST.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub kd: String,
+    /// Driver gains Kv (N·m per rad/s): LIST; default the paper's 11.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub kv: Option<String>,
+    /// Controller sample periods ΔT (s): LIST; default 0.001.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub sample_period: Option<String>,
+    /// Cycle time Tc (s; at most 10).
+    #[arg(long, allow_negative_numbers = true)]
+    pub cycle_time: f64,
+    /// Clip the driver torque at the motor limit.
+    #[arg(long, value_enum, default_value = "off")]
+    pub saturation: OnOff,
+    /// Print the rows as a JSON array (else a table).
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

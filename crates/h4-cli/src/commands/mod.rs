@@ -3,6 +3,7 @@
 mod kinematics;
 mod paper;
 mod run;
+mod sweep;
 mod workspace;
 
 use std::path::Path;
@@ -43,6 +44,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run::run(params, &args),
         Command::Paper { out } => paper::paper(&params, &out),
         Command::Workspace(args) => workspace::workspace(params, &args),
+        Command::Sweep(args) => sweep::sweep(&params, &args),
     }
 }
 

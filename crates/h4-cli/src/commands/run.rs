@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use h4_core::{
-    run_cycle, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params, PlantStep,
-    SimConfig, StepRecord,
+    run_cycle_outcome, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params,
+    PlantStep, SimConfig, SimError, StepRecord,
 };
 use serde::Serialize;
 
@@ -48,11 +48,27 @@ pub fn config(args: &RunArgs) -> SimConfig {
     gains.kd = args.kd.unwrap_or(gains.kd);
     gains.kv_nm_per_rad_s = args.kv.unwrap_or(gains.kv_nm_per_rad_s);
     gains.sample_period_s = args.sample_period.unwrap_or(gains.sample_period_s);
-    SimConfig {
-        controller: args.controller.into(),
+    config_with(
+        args.controller,
         gains,
-        saturation: args.saturation == OnOff::On,
-        plant_step: args.dt.map_or(PlantStep::Auto, PlantStep::Fixed),
+        args.saturation,
+        args.dt.map_or(PlantStep::Auto, PlantStep::Fixed),
+    )
+}
+
+/// Simulation settings as `h4 run` builds them (shared with `sweep` and `min-cycle`, so their
+/// runs are the same runs).
+pub fn config_with(
+    controller: ControllerArg,
+    gains: Gains,
+    saturation: OnOff,
+    plant_step: PlantStep,
+) -> SimConfig {
+    SimConfig {
+        controller: controller.into(),
+        gains,
+        saturation: saturation == OnOff::On,
+        plant_step,
         ..SimConfig::default()
     }
 }
@@ -98,8 +114,24 @@ pub fn simulate(
     Ok((report.records, summary))
 }
 
+/// Runs one cycle, handing every record to `on_record`, timing the simulation alone. A halt is
+/// not an error here: the summary then covers the steps before it, and the halt comes with it.
+pub fn simulate_outcome(
+    params: Params,
+    config: SimConfig,
+    cycle: AdeptCycle,
+    on_record: impl FnMut(&StepRecord),
+) -> anyhow::Result<(Summary, Option<SimError>)> {
+    let plant_dt_s = config.plant_dt_s(&params);
+    let start = std::time::Instant::now();
+    let outcome = run_cycle_outcome(params, config, cycle, on_record)?;
+    let wall_s = start.elapsed().as_secs_f64();
+    let summary = Summary::new(&config, plant_dt_s, &cycle, outcome.metrics, wall_s);
+    Ok((summary, outcome.halt))
+}
+
 /// Runs one cycle and streams every `record_every`-th record as CSV into `csv` (if any), so
-/// memory does not grow with the run.
+/// memory does not grow with the run. A halt is an error.
 fn simulate_streaming(
     params: Params,
     config: SimConfig,
@@ -107,25 +139,25 @@ fn simulate_streaming(
     mut csv: Option<&mut Sink>,
 ) -> anyhow::Result<Summary> {
     let cycle = AdeptCycle::with_rotation(args.cycle_time, args.rotation_deg.to_radians())?;
-    let plant_dt_s = config.plant_dt_s(&params);
     let every = args.record_every.max(1);
     if let Some(out) = csv.as_deref_mut() {
         out.line(StepRecord::CSV_HEADER)?;
     }
     let mut write_error = None;
     let mut k = 0usize;
-    let start = std::time::Instant::now();
-    let metrics = run_cycle(params, config, cycle, |r| {
+    let (summary, halt) = simulate_outcome(params, config, cycle, |r| {
         if let (Some(out), None, true) = (csv.as_deref_mut(), &write_error, k % every == 0) {
             write_error = out.line(&r.csv_row()).err();
         }
         k += 1;
     })?;
-    let wall_s = start.elapsed().as_secs_f64();
+    if let Some(halt) = halt {
+        return Err(halt.into());
+    }
     if let Some(e) = write_error {
         return Err(e).context("cannot write the CSV");
     }
-    Ok(Summary::new(&config, plant_dt_s, &cycle, metrics, wall_s))
+    Ok(summary)
 }
 
 pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {

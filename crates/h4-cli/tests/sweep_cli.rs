@@ -1,0 +1,299 @@
+//! `h4 sweep` end to end: its rows against single `h4 run`s.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::{Command, Output};
+
+use h4_core::{run_cycle_outcome, AdeptCycle, ControllerKind, Gains, Params, SimConfig};
+use serde_json::{Map, Value};
+
+fn h4(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_h4"))
+        .args(args)
+        .output()
+        .expect("run h4")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> Value {
+    assert!(o.status.success(), "{}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+/// A failure prints exactly one line on stderr, containing `needle`, and exits non-zero.
+fn assert_one_line_error(o: &Output, needle: &str) {
+    assert!(!o.status.success(), "expected failure, got {:?}", o.status);
+    let err = stderr(o);
+    assert_eq!(err.trim_end().lines().count(), 1, "stderr: {err}");
+    assert!(err.contains(needle), "stderr {err:?} lacks {needle:?}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The keys a sweep row adds to `run --summary-json`'s.
+const ROW_KEYS: [&str; 5] = ["kp", "kd", "kv", "sample_period_s", "halted"];
+
+/// Compares a sweep row with the single `h4 run` of the same settings: every key of its
+/// summary (but the wall time) equal, as parsed JSON; or, for a run that halts, the same halt,
+/// and the metrics up to it equal to the core's.
+fn check_row_against_run(row: &Map<String, Value>, controller: &str, saturation: &str) {
+    let num = |k: &str| row[k].as_f64().unwrap().to_string();
+    let (kp, kd, kv, period) = (num("kp"), num("kd"), num("kv"), num("sample_period_s"));
+    let cycle_time = num("cycle_time_s");
+    let run = h4(&[
+        "run",
+        "--controller",
+        controller,
+        "--kp",
+        &kp,
+        "--kd",
+        &kd,
+        "--kv",
+        &kv,
+        "--sample-period",
+        &period,
+        "--cycle-time",
+        &cycle_time,
+        "--saturation",
+        saturation,
+        "--summary-json",
+        "-",
+    ]);
+    if run.status.success() {
+        let single: Value = serde_json::from_slice(&run.stdout).expect("summary JSON");
+        let single = single.as_object().unwrap();
+        assert_eq!(row["halted"], Value::Null, "{row:?}");
+        let mut keys: Vec<&String> = single
+            .keys()
+            .chain(ROW_KEYS.iter().filter_map(|k| {
+                // ROW_KEYS are not in the summary: check, then take the row's spelling.
+                assert!(!single.contains_key(*k), "{k}");
+                row.get_key_value(*k).map(|(k, _)| k)
+            }))
+            .collect();
+        keys.sort();
+        let mut row_keys: Vec<&String> = row.keys().collect();
+        row_keys.sort();
+        assert_eq!(
+            row_keys, keys,
+            "the row has the summary's keys and the sweep's"
+        );
+        for (key, value) in single {
+            if key == "wall_s" {
+                continue; // a timing, different on every run
+            }
+            assert_eq!(
+                &row[key], value,
+                "{key} at kp {kp}, kd {kd}, kv {kv}, ΔT {period}"
+            );
+        }
+    } else {
+        // `h4 run` refuses a halted run with the halt; the sweep keeps it as a row.
+        let err = stderr(&run);
+        let halted = row["halted"].as_str().expect("a halt reason");
+        assert!(err.contains(&format!(": {halted}")), "{err} vs {halted}");
+        let t_s: f64 = err
+            .split("t = ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        let simulated = row["simulated_s"].as_f64().unwrap();
+        assert!(simulated < t_s && simulated > 0.0, "{simulated} vs {t_s}");
+        // Its metrics are the core's up to the halt, key by key.
+        let controller = match controller {
+            "pd" => ControllerKind::Pd,
+            "pd-ff" => ControllerKind::PdFeedForward,
+            _ => ControllerKind::Dynamic,
+        };
+        let config = SimConfig {
+            controller,
+            gains: Gains {
+                kp_per_s: kp.parse().unwrap(),
+                kd: kd.parse().unwrap(),
+                kv_nm_per_rad_s: kv.parse().unwrap(),
+                sample_period_s: period.parse().unwrap(),
+            },
+            saturation: saturation == "on",
+            ..SimConfig::default()
+        };
+        let cycle = AdeptCycle::new(cycle_time.parse().unwrap()).unwrap();
+        let outcome = run_cycle_outcome(Params::default(), config, cycle, |_| {}).unwrap();
+        assert!(outcome.halt.is_some());
+        // Through text, as the row came: serde_json's default float parsing is not always the
+        // nearest double (its `float_roundtrip` feature is off), so both sides parse the same.
+        let text = serde_json::to_string(&outcome.metrics).unwrap();
+        let metrics: Value = serde_json::from_str(&text).unwrap();
+        for (key, value) in metrics.as_object().unwrap() {
+            assert_eq!(&row[key], value, "{key} of the halted run");
+        }
+    }
+}
+
+#[test]
+fn sweep_rows_equal_single_runs_and_keep_halted_ones() {
+    let rows = json(&h4(&[
+        "sweep",
+        "--controller",
+        "pd",
+        "--kp",
+        "100,3000",
+        "--kd",
+        "0:2.5:2",
+        "--cycle-time",
+        "0.84",
+        "--json",
+    ]));
+    let rows = rows.as_array().expect("an array");
+    // kp outermost, kd inner; kv and ΔT the paper's.
+    let order: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r["kp"].as_f64().unwrap(), r["kd"].as_f64().unwrap()))
+        .collect();
+    assert_eq!(
+        order,
+        [(100.0, 0.0), (100.0, 2.5), (3000.0, 0.0), (3000.0, 2.5)]
+    );
+    for r in rows {
+        assert_eq!(r["kv"], 11.0);
+        assert_eq!(r["sample_period_s"], 0.001);
+        assert_eq!(r["saturation"], false);
+    }
+    // Kp = 3000 without damping: Kp·ΔT = 3 is past the sampled loop's limit.
+    let halted: Vec<bool> = rows.iter().map(|r| !r["halted"].is_null()).collect();
+    assert_eq!(halted, [false, false, true, false]);
+    for r in rows {
+        check_row_against_run(r.as_object().unwrap(), "pd", "off");
+    }
+}
+
+#[test]
+fn sweep_passes_kv_the_sample_period_and_saturation_through() {
+    let rows = json(&h4(&[
+        "sweep",
+        "--controller",
+        "dynamic",
+        "--kp",
+        "100",
+        "--kd",
+        "2.5",
+        "--kv",
+        "5,11",
+        "--sample-period",
+        "0.001:0.002:2",
+        "--cycle-time",
+        "0.49",
+        "--saturation",
+        "on",
+        "--json",
+    ]));
+    let rows = rows.as_array().unwrap();
+    let order: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r["kv"].as_f64().unwrap(),
+                r["sample_period_s"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        order,
+        [(5.0, 0.001), (5.0, 0.002), (11.0, 0.001), (11.0, 0.002)]
+    );
+    // The paper's 0.49 s cycle needs more than 14 N·m: saturation shows.
+    assert!(rows[2]["saturated_fraction"].as_f64().unwrap() > 0.0);
+    for r in [&rows[1], &rows[2]] {
+        check_row_against_run(r.as_object().unwrap(), "dynamic", "on");
+    }
+}
+
+#[test]
+fn sweep_refuses_bad_lists_and_gains_before_running() {
+    let sweep = |kp: &str, kd: &str| {
+        h4(&[
+            "sweep",
+            "--controller",
+            "pd",
+            "--kp",
+            kp,
+            "--kd",
+            kd,
+            "--cycle-time",
+            "0.84",
+            "--json",
+        ])
+    };
+    assert_one_line_error(&sweep("50,,100", "1"), "--kp: empty value in \"50,,100\"");
+    assert_one_line_error(&sweep("50,fast", "1"), "--kp: \"fast\" is not a number");
+    assert_one_line_error(&sweep("1:2", "1"), "is not a range start:stop:count");
+    assert_one_line_error(
+        &sweep("1:2:0", "1"),
+        "the count in \"1:2:0\" must be a whole number from 1 to 10000",
+    );
+    assert_one_line_error(
+        &sweep("0:100:101", "0:1:100"),
+        "the sweep asks for 10100 runs (101 --kp × 100 --kd × 1 --kv × 1 --sample-period); at most 10000 are allowed",
+    );
+    // Four lists of 10 000 each: refused from their lengths, nothing allocated for 10¹⁶ runs.
+    let o = h4(&[
+        "sweep",
+        "--controller",
+        "pd",
+        "--kp",
+        "1:2:10000",
+        "--kd",
+        "1:2:10000",
+        "--kv",
+        "1:2:10000",
+        "--sample-period",
+        "0.001:0.002:10000",
+        "--cycle-time",
+        "0.84",
+    ]);
+    assert_one_line_error(&o, "10000000000000000 runs");
+    assert_one_line_error(
+        &sweep("100,20000", "1"),
+        "--kp value 20000.0 is refused: gains.kp_per_s must be in [0.0, 10000.0], got 20000.0",
+    );
+    assert_one_line_error(&sweep("100", "nan"), "--kd value NaN is refused");
+    assert_one_line_error(&sweep("-5:100:3", "1"), "--kp value -5.0 is refused");
+    let o = h4(&[
+        "sweep",
+        "--controller",
+        "pd",
+        "--kp",
+        "100",
+        "--kd",
+        "1",
+        "--sample-period",
+        "0.5",
+        "--cycle-time",
+        "0.84",
+    ]);
+    assert_one_line_error(&o, "--sample-period value 0.5 is refused");
+    let o = h4(&[
+        "sweep",
+        "--controller",
+        "pd",
+        "--kp",
+        "100",
+        "--kd",
+        "1",
+        "--cycle-time",
+        "20",
+    ]);
+    assert_one_line_error(&o, "cycle time must be");
+}
+
+#[test]
+fn help_documents_sweep() {
+    let top = String::from_utf8_lossy(&h4(&["--help"]).stdout).into_owned();
+    assert!(top.contains("sweep"), "{top}");
+    let sweep = String::from_utf8_lossy(&h4(&["sweep", "--help"]).stdout).into_owned();
+    for needle in ["start:stop:count", "kp outermost", "10 000 runs", "halted"] {
+        assert!(sweep.contains(needle), "{needle}: {sweep}");
+    }
+}
