@@ -78,6 +78,16 @@ pub enum Command {
     /// cores (rayon); a progress bar shows on stderr when it is a terminal.
     #[command(verbatim_doc_comment)]
     Sweep(SweepArgs),
+    /// The shortest Adept cycle time within the motors' torque limit and rated speed
+    ///
+    /// Saturation off, the paper's gains: bisection to 1 ms over the accepted cycle times
+    /// (above the two dwells, at most 10 s), bracketed by a coarse scan, then every cycle time
+    /// within 10 ms of the answer is checked, so a limit that is not monotone in Tc there moves
+    /// the answer above the last failing one (feasible cycle times below a failing one are
+    /// listed in --json, not taken). Prints the answer, the binding constraint (the one the
+    /// cycle 1 ms shorter breaks) and the peaks at the answer.
+    #[command(name = "min-cycle", verbatim_doc_comment)]
+    MinCycle(MinCycleArgs),
 }
 
 #[derive(Debug, Args)]
@@ -103,6 +113,35 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value = "off")]
     pub saturation: OnOff,
     /// Print the rows as a JSON array (else a table).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Motion law of the Adept cycle's segments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LawArg {
+    /// s = 10τ³ − 15τ⁴ + 6τ⁵ (the paper's).
+    Quintic,
+    /// s = τ − sin(2πτ)/2π.
+    Cycloidal,
+    /// Trapezoidal velocity: constant acceleration for --accel-fraction of each segment.
+    Trapezoidal,
+}
+
+#[derive(Debug, Args)]
+pub struct MinCycleArgs {
+    #[arg(long, value_enum)]
+    pub controller: ControllerArg,
+    #[arg(long, value_enum, default_value = "quintic")]
+    pub law: LawArg,
+    /// Share of each segment spent accelerating (and as much decelerating) with
+    /// `--law trapezoidal`: 0.001..0.5 (default 1/3).
+    #[arg(long, allow_negative_numbers = true)]
+    pub accel_fraction: Option<f64>,
+    /// Torque limit (N·m); default the parameters' limits.max_torque_nm (14).
+    #[arg(long, value_name = "NM", allow_negative_numbers = true)]
+    pub torque_limit: Option<f64>,
+    /// Print the answer as JSON.
     #[arg(long)]
     pub json: bool,
 }

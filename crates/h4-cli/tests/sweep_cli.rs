@@ -1,9 +1,12 @@
-//! `h4 sweep` end to end: its rows against single `h4 run`s.
+//! `h4 sweep` and `h4 min-cycle` end to end: sweep rows against single `h4 run`s, the limits
+//! of min-cycle's answer checked through the core.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::process::{Command, Output};
 
-use h4_core::{run_cycle_outcome, AdeptCycle, ControllerKind, Gains, Params, SimConfig};
+use h4_core::{
+    run_cycle_outcome, AdeptCycle, ControllerKind, CycleOutcome, Gains, Params, SimConfig,
+};
 use serde_json::{Map, Value};
 
 fn h4(args: &[&str]) -> Output {
@@ -288,12 +291,167 @@ fn sweep_refuses_bad_lists_and_gains_before_running() {
     assert_one_line_error(&o, "cycle time must be");
 }
 
+/// A number as it comes back from JSON text (see `check_row_against_run`).
+fn parsed(x: f64) -> Value {
+    serde_json::from_str(&serde_json::to_string(&x).unwrap()).unwrap()
+}
+
+/// The paper's cycle with the given Tc through the core, as min-cycle runs it: dynamic
+/// control, the paper's gains, saturation off.
+fn core_run(cycle_time_s: f64) -> CycleOutcome {
+    let config = SimConfig {
+        controller: ControllerKind::Dynamic,
+        gains: Gains::PAPER,
+        saturation: false,
+        ..SimConfig::default()
+    };
+    let cycle = AdeptCycle::new(cycle_time_s).unwrap();
+    run_cycle_outcome(Params::default(), config, cycle, |_| {}).unwrap()
+}
+
 #[test]
-fn help_documents_sweep() {
+fn min_cycle_holds_the_limit_and_3_ms_less_does_not() {
+    let v = json(&h4(&["min-cycle", "--controller", "dynamic", "--json"]));
+    let t = v["cycle_time_s"].as_f64().unwrap();
+    assert_eq!(v["controller"], "dynamic");
+    assert_eq!(v["law"], "quintic");
+    assert_eq!(v["torque_limit_nm"], 14.0);
+    // Between the paper's 0.49 s (over 14 N·m) and 0.84 s, as issue 6 expects.
+    assert!(t > 0.49 && t < 0.84, "{t}");
+    // A whole number of ms.
+    assert!(((t * 1e3).round() - t * 1e3).abs() < 1e-9, "{t}");
+    let limits = Params::default().limits;
+    let at = core_run(t);
+    assert!(at.halt.is_none());
+    assert!(at.metrics.worst_torque_nm() <= limits.max_torque_nm);
+    assert!(at.metrics.peak_speed_rad_s <= limits.rated_speed_rad_s);
+    assert_eq!(v["peak_torque_nm"], parsed(at.metrics.worst_torque_nm()));
+    assert_eq!(v["peak_speed_rad_s"], parsed(at.metrics.peak_speed_rad_s));
+    let shorter = core_run(t - 3e-3);
+    let breaks = shorter.halt.is_some()
+        || shorter.metrics.worst_torque_nm() > limits.max_torque_nm
+        || shorter.metrics.peak_speed_rad_s > limits.rated_speed_rad_s;
+    assert!(breaks, "{:?}", shorter.metrics);
+    // The torque binds: the speed stays far below the rated 23.6 rad/s.
+    assert_eq!(v["binding"], "torque");
+    assert!(shorter.metrics.worst_torque_nm() > limits.max_torque_nm);
+    assert_eq!(v["monotone_near_answer"], true);
+}
+
+/// The trapezoidal law steps the acceleration: where the steps fall on the 1 ms controller
+/// samples changes with Tc, so the peak torque jumps by several N·m from one ms to the next
+/// (a 10 ms sawtooth). The answer is the shortest Tc with every Tc above it in the window
+/// feasible; the feasible ones below the last failure are listed, not taken.
+#[test]
+fn min_cycle_says_when_the_limit_is_not_monotone() {
+    let v = json(&h4(&[
+        "min-cycle",
+        "--controller",
+        "dynamic",
+        "--law",
+        "trapezoidal",
+        "--json",
+    ]));
+    let t = v["cycle_time_s"].as_f64().unwrap();
+    let ms = (t * 1e3).round() as u32;
+    assert_eq!(v["monotone_near_answer"], false, "{v}");
+    let isolated = v["isolated_feasible_below_s"].as_array().unwrap();
+    assert!(!isolated.is_empty(), "{v}");
+    let config = SimConfig {
+        controller: ControllerKind::Dynamic,
+        saturation: false,
+        ..SimConfig::default()
+    };
+    let feasible = |ms: u32| {
+        let mut cycle = AdeptCycle::new(f64::from(ms) * 1e-3).unwrap();
+        cycle.law = h4_core::MotionLaw::TrapezoidalVelocity {
+            accel_fraction: 1.0 / 3.0,
+        };
+        let o = run_cycle_outcome(Params::default(), config, cycle, |_| {}).unwrap();
+        o.halt.is_none() && o.metrics.worst_torque_nm() <= 14.0
+    };
+    assert!(!feasible(ms - 1));
+    assert!((ms..=ms + 10).all(feasible));
+    let first = (isolated[0].as_f64().unwrap() * 1e3).round() as u32;
+    assert!(first < ms - 1 && feasible(first));
+}
+
+#[test]
+fn min_cycle_finds_the_speed_limit_when_torque_is_free() {
+    let v = json(&h4(&[
+        "min-cycle",
+        "--controller",
+        "dynamic",
+        "--torque-limit",
+        "1000",
+        "--json",
+    ]));
+    assert_eq!(v["binding"], "speed");
+    let rated = Params::default().limits.rated_speed_rad_s;
+    assert!(v["peak_speed_rad_s"].as_f64().unwrap() <= rated);
+    assert!(v["shorter"]["peak_speed_rad_s"].as_f64().unwrap() > rated);
+}
+
+#[test]
+fn min_cycle_refuses_unknown_laws_and_bad_limits() {
+    assert_one_line_error(
+        &h4(&["min-cycle", "--controller", "dynamic", "--law", "jerk"]),
+        "[possible values: quintic, cycloidal, trapezoidal]",
+    );
+    assert_one_line_error(
+        &h4(&[
+            "min-cycle",
+            "--controller",
+            "dynamic",
+            "--accel-fraction",
+            "0.3",
+        ]),
+        "--accel-fraction goes with --law trapezoidal only",
+    );
+    assert_one_line_error(
+        &h4(&[
+            "min-cycle",
+            "--controller",
+            "dynamic",
+            "--law",
+            "trapezoidal",
+            "--accel-fraction",
+            "0.9",
+        ]),
+        "--accel-fraction must be in [0.001, 0.5], got 0.9",
+    );
+    assert_one_line_error(
+        &h4(&[
+            "min-cycle",
+            "--controller",
+            "dynamic",
+            "--torque-limit",
+            "nan",
+        ]),
+        "--torque-limit must be a positive number",
+    );
+    assert_one_line_error(
+        &h4(&[
+            "min-cycle",
+            "--controller",
+            "dynamic",
+            "--torque-limit",
+            "0.5",
+        ]),
+        "no cycle time up to 10 s stays within the limits",
+    );
+}
+
+#[test]
+fn help_documents_sweep_and_min_cycle() {
     let top = String::from_utf8_lossy(&h4(&["--help"]).stdout).into_owned();
-    assert!(top.contains("sweep"), "{top}");
+    assert!(top.contains("sweep") && top.contains("min-cycle"), "{top}");
     let sweep = String::from_utf8_lossy(&h4(&["sweep", "--help"]).stdout).into_owned();
     for needle in ["start:stop:count", "kp outermost", "10 000 runs", "halted"] {
         assert!(sweep.contains(needle), "{needle}: {sweep}");
+    }
+    let min = String::from_utf8_lossy(&h4(&["min-cycle", "--help"]).stdout).into_owned();
+    for needle in ["bisection to 1 ms", "binding", "monotone", "--torque-limit"] {
+        assert!(min.contains(needle), "{needle}: {min}");
     }
 }

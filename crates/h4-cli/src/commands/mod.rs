@@ -1,6 +1,7 @@
 //! The subcommands.
 
 mod kinematics;
+mod min_cycle;
 mod paper;
 mod run;
 mod sweep;
@@ -45,6 +46,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper { out } => paper::paper(&params, &out),
         Command::Workspace(args) => workspace::workspace(params, &args),
         Command::Sweep(args) => sweep::sweep(&params, &args),
+        Command::MinCycle(args) => min_cycle::min_cycle(params, &args),
     }
 }
 
