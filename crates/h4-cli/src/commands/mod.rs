@@ -1,8 +1,10 @@
 //! The subcommands.
 
 mod kinematics;
+mod min_cycle;
 mod paper;
 mod run;
+mod sweep;
 mod workspace;
 
 use std::path::Path;
@@ -43,6 +45,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run(args) => run::run(params, &args),
         Command::Paper { out } => paper::paper(&params, &out),
         Command::Workspace(args) => workspace::workspace(params, &args),
+        Command::Sweep(args) => sweep::sweep(&params, &args),
+        Command::MinCycle(args) => min_cycle::min_cycle(params, &args),
     }
 }
 
