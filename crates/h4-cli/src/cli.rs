@@ -210,6 +210,12 @@ pub struct RunArgs {
     /// Controller sample period ΔT (s; default 0.001).
     #[arg(long, allow_negative_numbers = true)]
     pub sample_period: Option<f64>,
+    /// The drivers get each command one controller sample late (computing it takes ΔT).
+    #[arg(long)]
+    pub late: bool,
+    /// The payload (kg) the dynamic controller's model assumes; default: the true one.
+    #[arg(long, value_name = "KG", allow_negative_numbers = true)]
+    pub model_payload: Option<f64>,
     /// Fixed plant integration step (s; 5e-6..1e-2, dividing ΔT). Without it the step is chosen
     /// from the dynamics: ΔT when that is stable (1 ms with the paper's gains), shorter for a
     /// stiff servo or friction.

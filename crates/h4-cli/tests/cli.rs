@@ -352,3 +352,39 @@ fn run_can_turn_the_plate_during_the_transfer() {
     assert!(peak.iter().any(|t| t.as_f64().unwrap() > 5.5), "{v}");
     assert_one_line_error(&h4(&["run", "--rotation-deg", "95"]), "rotation_rad");
 }
+
+/// `--late` and `--model-payload` reach the run and its summary; a bad payload is refused by
+/// name before anything runs.
+#[test]
+fn run_takes_the_controller_timing_and_the_models_payload() {
+    let o = h4(&[
+        "run",
+        "--late",
+        "--model-payload",
+        "0.5",
+        "--summary-json",
+        "-",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("summary JSON");
+    assert_eq!(v["computation_delay"], serde_json::json!(true));
+    assert_eq!(v["model_payload_kg"].as_f64(), Some(0.5));
+    let plain = h4(&["run", "--summary-json", "-"]);
+    let p: serde_json::Value = serde_json::from_str(&stdout(&plain)).expect("summary JSON");
+    assert_eq!(p["computation_delay"], serde_json::json!(false));
+    assert!(
+        p["model_payload_kg"].is_null(),
+        "the true payload by default"
+    );
+    assert_ne!(
+        v["max_joint_error_rad"], p["max_joint_error_rad"],
+        "a late command and a wrong model change the run"
+    );
+    let bad = h4(&["run", "--model-payload", "-1"]);
+    assert!(!bad.status.success());
+    assert!(
+        stderr(&bad).contains("model_payload_kg"),
+        "{}",
+        stderr(&bad)
+    );
+}

@@ -25,6 +25,10 @@ pub struct Summary {
     pub integrator: &'static str,
     pub plant_step: &'static str,
     pub plant_dt_s: f64,
+    /// Commands one sample late (`--late`).
+    pub computation_delay: bool,
+    /// The payload the dynamic model assumed (kg), or null: the true one.
+    pub model_payload_kg: Option<f64>,
     #[serde(flatten)]
     pub metrics: Metrics,
     /// Wall time of the simulation itself.
@@ -48,12 +52,16 @@ pub fn config(args: &RunArgs) -> SimConfig {
     gains.kd = args.kd.unwrap_or(gains.kd);
     gains.kv_nm_per_rad_s = args.kv.unwrap_or(gains.kv_nm_per_rad_s);
     gains.sample_period_s = args.sample_period.unwrap_or(gains.sample_period_s);
-    config_with(
-        args.controller,
-        gains,
-        args.saturation,
-        args.dt.map_or(PlantStep::Auto, PlantStep::Fixed),
-    )
+    SimConfig {
+        computation_delay: args.late,
+        model_payload_kg: args.model_payload,
+        ..config_with(
+            args.controller,
+            gains,
+            args.saturation,
+            args.dt.map_or(PlantStep::Auto, PlantStep::Fixed),
+        )
+    }
 }
 
 /// Simulation settings as `h4 run` builds them (shared with `sweep` and `min-cycle`, so their
@@ -92,6 +100,8 @@ impl Summary {
                 PlantStep::Fixed(_) => "fixed",
             },
             plant_dt_s,
+            computation_delay: config.computation_delay,
+            model_payload_kg: config.model_payload_kg,
             metrics,
             wall_s,
         }
