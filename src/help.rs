@@ -35,6 +35,10 @@ pub enum Control {
     SamplePeriod,
     Payload,
     Saturation,
+    /// The Adept cycle's motion law.
+    MotionLaw,
+    /// Corner rounding of the Adept path.
+    CornerRounding,
     /// "Command one sample late" (the controller's computation delay).
     ComputationDelay,
     /// "Model knows the payload" (the dynamic controller's model).
@@ -99,7 +103,7 @@ pub enum Control {
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 51] = [
+    pub const ALL: [Self; 53] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -116,6 +120,8 @@ impl Control {
         Self::SamplePeriod,
         Self::Payload,
         Self::Saturation,
+        Self::MotionLaw,
+        Self::CornerRounding,
         Self::ComputationDelay,
         Self::ModelKnowsPayload,
         Self::PaperRun,
@@ -173,6 +179,8 @@ impl Control {
             Self::SamplePeriod => "ΔT",
             Self::Payload => "Payload",
             Self::Saturation => "Torque saturation",
+            Self::MotionLaw => "Motion law",
+            Self::CornerRounding => "Rounded corners",
             Self::ComputationDelay => "One sample late",
             Self::ModelKnowsPayload => "Model knows payload",
             Self::PaperRun => "Paper runs",
@@ -254,6 +262,8 @@ impl Control {
             Self::Kv => "Gain of the motor driver's speed loop (N·m·s/rad): the torque is τ = Kv·(ω_com − ω) (eq. 6). Paper: 11.",
             Self::SamplePeriod => "Controller sample period ΔT (ms), 0.1 to 20: the command is computed every ΔT and held in between; the feed-forward looks ΔT ahead (eq. 9). Paper: 1 ms.",
             Self::Payload => "Mass carried by the tool (kg), 0 to 2. It adds to the central bar's mass in eq. 4, and the dynamic controller knows it exactly.",
+            Self::MotionLaw => "The shape s(τ) of every segment of the cycle: quintic (the paper's), cycloidal, or trapezoidal velocity (a third accelerating). It sets the peak speed and acceleration, hence the torque.",
+            Self::CornerRounding => "Share of a move (0 to 0.2) by which the traverse overlaps the lift and the descent: a continuous path with rounded corners. 0 is the paper's sharp path.",
             Self::Saturation => "Clip every motor torque at the motor's maximum, 14 N·m, after eq. 6. The paper's runs were not clipped.",
             Self::ComputationDelay => "The drivers get each command ω_com one sample ΔT late, as if computing it took a whole sample. The paper's controller was on time.",
             Self::ModelKnowsPayload => "Off: the dynamic controller's model of eq. 10 assumes no payload while the plate carries one. The paper's model knew it exactly.",
@@ -550,6 +560,8 @@ pub const ABOUT_H4: &[Section] = &[
             Control::Mode,
             Control::CycleTime,
             Control::PlateTurn,
+            Control::MotionLaw,
+            Control::CornerRounding,
             Control::Loop,
             Control::PaperRun,
             Control::RestoreDefaults,

@@ -5,8 +5,7 @@ use std::collections::VecDeque;
 
 use glam::DVec3;
 use h4_core::{
-    AdeptCycle, Metrics, Params, PlatePose, PlateTrajectory, SimConfig, SimError, Simulation,
-    StepRecord,
+    Metrics, Params, PlatePose, PlateTrajectory, SimConfig, SimError, Simulation, StepRecord,
 };
 
 use crate::error::TargetError;
@@ -152,15 +151,13 @@ impl Runner {
         }
         let (params, config) = params_and_config(s);
         let trajectory = match s.mode {
-            Mode::Adept => {
-                match AdeptCycle::with_rotation(s.cycle_time_s, s.rotation_deg.to_radians()) {
-                    Ok(cycle) => PlateTrajectory::Adept(cycle),
-                    Err(e) => {
-                        self.error = Some(e.into());
-                        return;
-                    }
+            Mode::Adept => match s.adept_cycle() {
+                Ok(cycle) => PlateTrajectory::Adept(cycle),
+                Err(e) => {
+                    self.error = Some(e.into());
+                    return;
                 }
-            }
+            },
             _ => PlateTrajectory::Hold(from.unwrap_or(s.target)),
         };
         match Simulation::new(params, config, trajectory) {
@@ -345,6 +342,37 @@ impl Runner {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_motion_law_and_corners_shape_the_adept_run() {
+        let peak_torque = |settings: &Settings| {
+            let mut runner = Runner::default();
+            runner.rebuild(settings, None);
+            runner.playing = true;
+            runner.advance(settings.cycle_time_s, settings, None);
+            assert!(runner.error.is_none(), "{:?}", runner.error);
+            let last = runner.metrics.last.as_ref().map(Metrics::worst_torque_nm);
+            last.unwrap_or(f64::NAN)
+        };
+        let paper = Settings::default();
+        let rounded = Settings {
+            motion_law: crate::settings::LawChoice::Cycloidal,
+            corner_overlap: 0.1,
+            ..Settings::default()
+        };
+        let mut runner = Runner::default();
+        runner.rebuild(&rounded, None);
+        let Some(PlateTrajectory::Adept(cycle)) = runner.sim().map(Simulation::trajectory) else {
+            panic!("an Adept run");
+        };
+        assert_eq!(cycle.law, h4_core::MotionLaw::Cycloidal);
+        assert!((cycle.corner_overlap - 0.1).abs() < 1e-12);
+        let (a, b) = (peak_torque(&paper), peak_torque(&rounded));
+        assert!(
+            a.is_finite() && b.is_finite() && (a - b).abs() > 0.05,
+            "{a} vs {b} N·m"
+        );
+    }
 
     #[test]
     fn the_controller_timing_and_model_settings_reach_the_simulation() {

@@ -20,6 +20,12 @@ pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
 pub const TEXT_ZOOM_RANGE: RangeInclusive<f32> = 0.75..=2.0;
 /// Simulated time between the rows of the run CSV (ms).
 pub const CSV_INTERVAL_RANGE_MS: RangeInclusive<f64> = 1.0..=100.0;
+/// Corner rounding of the Adept path: the share of a move by which the traverse overlaps the
+/// rise and the descent (0 = the paper's sharp corners; h4-core accepts up to 0.2).
+pub const CORNER_OVERLAP_RANGE: RangeInclusive<f64> = 0.0..=0.2;
+/// The trapezoidal law's acceleration share of each segment (a third each way).
+pub const TRAPEZOIDAL_ACCEL_FRACTION: f64 = 1.0 / 3.0;
+
 /// How much the x–z path plot magnifies the tracking error (actual = desired − k·error).
 pub const PATH_ERROR_SCALES: [u16; 4] = [1, 10, 100, 1000];
 
@@ -129,6 +135,10 @@ pub struct Settings {
     pub cycle_time_s: f64,
     /// Turn of the plate from S to E in the Adept cycle (°; 0 in the paper).
     pub rotation_deg: f64,
+    /// Shape of every segment of the Adept cycle.
+    pub motion_law: LawChoice,
+    /// Corner rounding of the Adept path, in [`CORNER_OVERLAP_RANGE`].
+    pub corner_overlap: f64,
     /// Simulated seconds per wall-clock second.
     pub playback_speed: f64,
     /// Repeat the Adept cycle; when off, playback pauses at the end of a cycle.
@@ -155,6 +165,54 @@ pub struct Settings {
     pub csv_interval_ms: f64,
     /// Error magnification of the x–z path plot, one of [`PATH_ERROR_SCALES`].
     pub path_error_scale: u16,
+}
+
+/// The Adept cycle's motion law, as the user picks it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum LawChoice {
+    /// s = 10τ³ − 15τ⁴ + 6τ⁵, the paper's.
+    #[default]
+    Quintic,
+    /// s = τ − sin(2πτ)/2π.
+    Cycloidal,
+    /// Constant acceleration for a third of each segment, cruise, constant deceleration.
+    Trapezoidal,
+}
+
+impl LawChoice {
+    pub const ALL: [Self; 3] = [Self::Quintic, Self::Cycloidal, Self::Trapezoidal];
+
+    /// Short name, as in links and `h4 min-cycle --law`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Quintic => "quintic",
+            Self::Cycloidal => "cycloidal",
+            Self::Trapezoidal => "trapezoidal",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|l| l.name() == name)
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Quintic => "Quintic (paper)",
+            Self::Cycloidal => "Cycloidal",
+            Self::Trapezoidal => "Trapezoidal velocity",
+        }
+    }
+
+    /// The core's law.
+    pub fn law(self) -> h4_core::MotionLaw {
+        match self {
+            Self::Quintic => h4_core::MotionLaw::Quintic,
+            Self::Cycloidal => h4_core::MotionLaw::Cycloidal,
+            Self::Trapezoidal => h4_core::MotionLaw::TrapezoidalVelocity {
+                accel_fraction: TRAPEZOIDAL_ACCEL_FRACTION,
+            },
+        }
+    }
 }
 
 /// The live plots.
@@ -247,6 +305,8 @@ impl Default for Settings {
             payload_kg: 0.0,
             cycle_time_s: 0.84,
             rotation_deg: 0.0,
+            motion_law: LawChoice::Quintic,
+            corner_overlap: 0.0,
             playback_speed: 0.25,
             looping: true,
             target: PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 0.0),
@@ -271,6 +331,7 @@ impl Settings {
         let clamp = clamp_or;
         self.cycle_time_s = clamp(self.cycle_time_s, &CYCLE_TIME_RANGE_S, d.cycle_time_s);
         self.rotation_deg = clamp(self.rotation_deg, &ROTATION_RANGE_DEG, d.rotation_deg);
+        self.corner_overlap = clamp(self.corner_overlap, &CORNER_OVERLAP_RANGE, d.corner_overlap);
         self.playback_speed = clamp(self.playback_speed, &PLAYBACK_SPEED_RANGE, d.playback_speed);
         self.payload_kg = clamp(self.payload_kg, &PAYLOAD_RANGE_KG, d.payload_kg);
         self.plot_window_s = clamp(self.plot_window_s, &(0.2..=20.0), d.plot_window_s);
@@ -293,6 +354,16 @@ impl Settings {
             self.path_error_scale = d.path_error_scale;
         }
         self
+    }
+
+    /// The Adept cycle these settings ask for.
+    pub fn adept_cycle(&self) -> Result<h4_core::AdeptCycle, h4_core::TrajectoryError> {
+        let mut cycle =
+            h4_core::AdeptCycle::with_rotation(self.cycle_time_s, self.rotation_deg.to_radians())?;
+        cycle.law = self.motion_law.law();
+        cycle.corner_overlap = self.corner_overlap;
+        cycle.validate()?;
+        Ok(cycle)
     }
 
     /// Back to the paper's scenario: gains, controller, cycle, payload, saturation, mode and

@@ -162,6 +162,7 @@ impl H4App {
                             pose: displayed.map(|d| d.1),
                             measures: self.measures(displayed),
                             highlight: view.highlight,
+                            kinematic: !self.settings.mode.is_dynamic(),
                         };
                         ui::target_ui(ui, &mut self.settings.target, target_view, out);
                     });

@@ -9,8 +9,8 @@ use crate::command::Command;
 use crate::help::Control;
 use crate::presets::Preset;
 use crate::settings::{
-    Mode, Settings, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG,
-    PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
+    LawChoice, Mode, Settings, CORNER_OVERLAP_RANGE, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S,
+    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
 };
 
 /// Read-only run state the controls show.
@@ -164,6 +164,34 @@ pub fn playback_ui(
     if turn.drag_stopped() || (turn.changed() && !turn.dragged()) {
         out.push(Command::CycleTimeChanged);
     }
+    let mut law = s.motion_law;
+    let combo = egui::ComboBox::from_label("motion law")
+        .selected_text(law.label())
+        .show_ui(ui, |ui| {
+            for l in LawChoice::ALL {
+                ui.selectable_value(&mut law, l, l.label());
+            }
+        })
+        .response;
+    explained(ui, combo, Control::MotionLaw, h);
+    if law != s.motion_law {
+        s.motion_law = law;
+        out.push(Command::CycleTimeChanged);
+    }
+    let corners = ui.add(
+        egui::Slider::new(&mut s.corner_overlap, CORNER_OVERLAP_RANGE)
+            .text("rounded corners")
+            .fixed_decimals(2),
+    );
+    let corners = explained(ui, corners, Control::CornerRounding, h);
+    if corners.drag_stopped() || (corners.changed() && !corners.dragged()) {
+        out.push(Command::CycleTimeChanged);
+    }
+    egui::CollapsingHeader::new("Law profile s(τ)")
+        .id_salt("law_profile")
+        .show(ui, |ui| {
+            super::plots::law_profile_ui(ui, s.motion_law.law())
+        });
 }
 
 /// Controller, gains, payload, saturation, the loop's stability, and Restore defaults.

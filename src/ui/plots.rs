@@ -344,6 +344,70 @@ pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) {
     }
 }
 
+/// A motion law's normalised profile over one segment, τ ∈ [0, 1]: position s, velocity
+/// ds/dτ, acceleration d²s/dτ² (h4-core's `MotionLaw::eval`) and jerk (their difference
+/// quotient), each scaled to its own peak so the four share one axis; the peaks are in the
+/// legend.
+pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
+    const N: usize = 200;
+    let taus = (0..=N).map(|k| k as f64 / N as f64);
+    let values: Vec<[f64; 3]> = taus
+        .clone()
+        .map(|t| {
+            let (s, v, a) = law.eval(t);
+            [s, v, a]
+        })
+        .collect();
+    let jerk: Vec<f64> = values
+        .windows(2)
+        .map(|w| (w[1][2] - w[0][2]) * N as f64)
+        .collect();
+    let peak = |f: &dyn Fn(usize) -> f64, n: usize| (0..n).map(|i| f(i).abs()).fold(0.0, f64::max);
+    let series: [(&str, Vec<f64>, Color32); 4] = [
+        ("s", values.iter().map(|v| v[0]).collect(), MOTOR_COLORS[0]),
+        (
+            "ds/dτ",
+            values.iter().map(|v| v[1]).collect(),
+            MOTOR_COLORS[1],
+        ),
+        (
+            "d²s/dτ²",
+            values.iter().map(|v| v[2]).collect(),
+            MOTOR_COLORS[2],
+        ),
+        ("jerk", jerk, MOTOR_COLORS[3]),
+    ];
+    ui.horizontal_wrapped(|ui| {
+        for (name, ys, colour) in &series {
+            let p = peak(&|i| ys[i], ys.len());
+            ui.label(
+                egui::RichText::new(format!("— {name} (peak {p:.1})"))
+                    .small()
+                    .color(*colour),
+            );
+        }
+    });
+    Plot::new("law_profile")
+        .height(110.0)
+        .allow_scroll(false)
+        .allow_drag(false)
+        .allow_zoom(false)
+        .include_y(-1.0)
+        .include_y(1.0)
+        .x_axis_label("τ")
+        .show(ui, |plot_ui| {
+            for (name, ys, colour) in &series {
+                let p = peak(&|i| ys[i], ys.len()).max(f64::MIN_POSITIVE);
+                let points: PlotPoints<'_> = taus
+                    .clone()
+                    .zip(ys.iter())
+                    .map(|(t, y)| [t, y / p])
+                    .collect();
+                plot_ui.line(Line::new(*name, points).color(*colour).width(1.5));
+            }
+        });
+}
+
 /// The series names in their colours, above the chart (a legend inside it would hide the newest
 /// samples at the right edge). Clicking a name hides or shows its series.
 fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {

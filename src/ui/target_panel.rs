@@ -21,6 +21,8 @@ pub struct TargetView<'a> {
     pub measures: Option<SingularityMeasures>,
     /// The control the help points at, if any.
     pub highlight: Option<Control>,
+    /// Kinematic mode (the robot's read-out opens by default).
+    pub kinematic: bool,
 }
 
 const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
@@ -118,8 +120,16 @@ pub fn target_ui(
     }
     ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
 
-    ui.add_space(4.0);
-    ui.strong("Robot now");
+    // Open by default where the kinematics are the lesson; in the dynamic modes the metrics
+    // take the room (the state stays the user's once toggled).
+    egui::CollapsingHeader::new(egui::RichText::new("Robot now").strong())
+        .id_salt("robot_now")
+        .default_open(view.kinematic)
+        .show(ui, |ui| robot_now_ui(ui, &view));
+}
+
+/// Motor angles, plate pose and the distance from the singularities, of the pose drawn.
+fn robot_now_ui(ui: &mut egui::Ui, view: &TargetView<'_>) {
     if let Some(theta) = view.theta {
         ui.label(format!(
             "θ (°): {}  {}  {}  {}",
