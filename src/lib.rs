@@ -36,8 +36,9 @@ pub use link::decode as decode_link;
 pub use link::encode as encode_link;
 pub use settings::Mode;
 pub use settings::Settings;
-pub use settings::{KinematicsViews, LessonProgress, PlotKind};
+pub use settings::{KinematicsViews, LawChoice, LessonProgress, PlotKind};
 pub use settings::{
-    TargetBounds, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PATH_ERROR_SCALES, PAYLOAD_RANGE_KG,
-    PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG, TARGET_BOUNDS, TEXT_ZOOM_RANGE,
+    TargetBounds, CORNER_OVERLAP_RANGE, CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S,
+    PATH_ERROR_SCALES, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG, TARGET_BOUNDS,
+    TEXT_ZOOM_RANGE,
 };
