@@ -106,10 +106,15 @@ impl SimConfig {
                     .stable_plant_step_s(params)
                     .min(Self::MAX_AUTO_STEP_S)
                     .min(period);
-                // Bounded: ΔT ≤ 20 ms and a stable step ≥ 1.1e-5 s for accepted gains.
-                let per_sample = (period / longest * (1.0 - Self::DIVISOR_TOLERANCE))
+                // Bounded: ΔT ≤ 20 ms and a stable step ≥ 1.1e-5 s for accepted gains. The
+                // tolerance keeps a ratio a hair above a whole number from costing a step...
+                let mut per_sample = (period / longest * (1.0 - Self::DIVISOR_TOLERANCE))
                     .ceil()
                     .clamp(1.0, 1e4);
+                // ...unless that leaves the step (by up to the tolerance) above the stable one.
+                if period / per_sample > self.stable_plant_step_s(params) {
+                    per_sample += 1.0;
+                }
                 period / per_sample
             }
         }
@@ -193,6 +198,28 @@ mod tests {
             fixed.validate(&params),
             Err(SimError::TooStiff { .. })
         ));
+    }
+
+    /// Found by `properties_input::gain_sets_are_refused_or_run_finite`: ΔT/h a hair above a
+    /// whole number made the automatic step 2e-7 relative too long for the stiff servo, and an
+    /// accepted gain set was refused as too stiff.
+    #[test]
+    fn the_auto_step_never_exceeds_the_stable_step() {
+        let config = SimConfig {
+            gains: Gains {
+                kp_per_s: 0.0,
+                kd: 0.0,
+                kv_nm_per_rad_s: 551.243_199_993_828_1,
+                sample_period_s: 0.017_196_786_979_620_234,
+            },
+            controller: ControllerKind::Pd,
+            saturation: false,
+            ..SimConfig::default()
+        };
+        let params = Params::default();
+        let dt = config.validate(&params);
+        assert!(dt.is_ok(), "{dt:?}");
+        assert!(config.plant_dt_s(&params) <= config.stable_plant_step_s(&params));
     }
 
     #[test]
