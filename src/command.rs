@@ -43,4 +43,14 @@ pub enum Command {
     Zoom(i8),
     /// Open or close the window comparing the paper's four runs' torques (Fig. 13).
     ToggleFig13,
+    /// Open or close the table of this session's runs.
+    ToggleRuns,
+    /// Pin or unpin a run of the table (by id).
+    PinRun(u64),
+    /// Remove a run from the table.
+    DeleteRun(u64),
+    /// Put a run's settings back and start it.
+    LoadRun(u64),
+    /// Download the runs table as CSV.
+    ExportRuns,
 }

@@ -35,6 +35,8 @@ pub enum Control {
     SamplePeriod,
     Payload,
     Saturation,
+    /// "Runs…": the table of this session's runs.
+    Runs,
     /// The Adept cycle's motion law.
     MotionLaw,
     /// Corner rounding of the Adept path.
@@ -103,7 +105,7 @@ pub enum Control {
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 53] = [
+    pub const ALL: [Self; 54] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -120,6 +122,7 @@ impl Control {
         Self::SamplePeriod,
         Self::Payload,
         Self::Saturation,
+        Self::Runs,
         Self::MotionLaw,
         Self::CornerRounding,
         Self::ComputationDelay,
@@ -179,6 +182,7 @@ impl Control {
             Self::SamplePeriod => "ΔT",
             Self::Payload => "Payload",
             Self::Saturation => "Torque saturation",
+            Self::Runs => "Runs table",
             Self::MotionLaw => "Motion law",
             Self::CornerRounding => "Rounded corners",
             Self::ComputationDelay => "One sample late",
@@ -262,6 +266,7 @@ impl Control {
             Self::Kv => "Gain of the motor driver's speed loop (N·m·s/rad): the torque is τ = Kv·(ω_com − ω) (eq. 6). Paper: 11.",
             Self::SamplePeriod => "Controller sample period ΔT (ms), 0.1 to 20: the command is computed every ΔT and held in between; the feed-forward looks ΔT ahead (eq. 9). Paper: 1 ms.",
             Self::Payload => "Mass carried by the tool (kg), 0 to 2. It adds to the central bar's mass in eq. 4, and the dynamic controller knows it exactly.",
+            Self::Runs => "This session's runs side by side: each setting tried with the metrics of its last complete cycle, to pin, load back or export.",
             Self::MotionLaw => "The shape s(τ) of every segment of the cycle: quintic (the paper's), cycloidal, or trapezoidal velocity (a third accelerating). It sets the peak speed and acceleration, hence the torque.",
             Self::CornerRounding => "Share of a move (0 to 0.2) by which the traverse overlaps the lift and the descent: a continuous path with rounded corners. 0 is the paper's sharp path.",
             Self::Saturation => "Clip every motor torque at the motor's maximum, 14 N·m, after eq. 6. The paper's runs were not clipped.",
@@ -308,6 +313,7 @@ impl Control {
 /// them. Every other control is listed by at least one section of [`ABOUT_H4`].
 #[cfg_attr(not(test), allow(dead_code))] // only the tests read it
 pub const UI_ONLY: &[Control] = &[
+    Control::Runs,
     Control::Play,
     Control::Pause,
     Control::Step,

@@ -17,6 +17,7 @@ mod link;
 mod paper_torques;
 mod presets;
 mod robot_scene;
+mod run_library;
 mod runner;
 mod settings;
 mod shortcuts;

@@ -206,3 +206,54 @@ fn help_opens_on_the_h4_and_fig_13_draws_the_four_runs() {
         h.get_by_label_contains(&format!("{title}: "));
     }
 }
+
+#[test]
+fn the_runs_table_keeps_one_row_per_setting_and_loads_one_back() {
+    let settings = Settings {
+        playback_speed: 1.0,
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(1);
+    h.get_by_label("Play").click();
+    // Two cycles at Kd = 2.5 (one row), then Kd = 1.0 (a second row).
+    let mut frames = 0;
+    while h.state().sim_time_s() < 1.75 && frames < 600 {
+        h.run_steps(5);
+        frames += 5;
+    }
+    h.get_by_label("Kd").click();
+    h.run_steps(2);
+    h.get_by_label("Kd").type_text("1");
+    h.key_press(Key::Enter);
+    h.run_steps(2);
+    let t_changed = h.state().sim_time_s();
+    while h.state().sim_time_s() < t_changed + 1.0 && frames < 1200 {
+        h.run_steps(5);
+        frames += 5;
+    }
+    h.get_by_label("Runs…").click();
+    h.run_steps(6);
+    h.get_by_label("#1");
+    h.get_by_label("#2");
+    assert!(h.query_by_label("#3").is_none(), "one row per setting");
+    // Load the first back: its Kd, from the start.
+    h.get_all_by_label("Load")
+        .next()
+        .expect("a Load button")
+        .click();
+    h.run_steps(4);
+    let app = h.state();
+    assert!(
+        (app.settings().gains.kd - 2.5).abs() < 1e-12,
+        "Kd {}",
+        app.settings().gains.kd
+    );
+    // Restarted (it was past 8 s) and playing: a few frames in, under one cycle.
+    assert!(
+        app.sim_time_s() < 0.84,
+        "from the start: t = {}",
+        app.sim_time_s()
+    );
+    assert!(app.is_playing());
+}

@@ -47,6 +47,11 @@ pub struct H4App {
     highlight: Option<(crate::help::Control, f64)>,
     /// The sampled loop's stability for these gains and this payload (dynamic modes).
     loop_stability: Option<(h4_core::Gains, f64, Option<h4_core::LoopStability>)>,
+    /// This session's runs, to compare, and whether their table is open.
+    runs: crate::run_library::RunLibrary,
+    runs_open: bool,
+    /// Complete cycles of the current run already in `runs`.
+    cycles_recorded: u64,
     /// The Fig. 13 window's runs, while it is open.
     fig13: Option<crate::paper_torques::PaperTorques>,
     /// The app's own CPU time per frame.
@@ -130,6 +135,9 @@ impl H4App {
             panels: crate::layout::PanelChoice::default(),
             highlight: None,
             fig13: None,
+            runs: crate::run_library::RunLibrary::default(),
+            runs_open: false,
+            cycles_recorded: 0,
             loop_stability: None,
             frame_clock: FrameClock::default(),
             workspace: WorkspaceView::default(),
@@ -231,6 +239,7 @@ impl H4App {
         self.frame_clock.start();
         let dt = ctx.input(|i| f64::from(i.stable_dt));
         self.runner.frame(dt, &self.settings);
+        self.record_run();
         if self.runner.playing {
             ctx.request_repaint();
         }
@@ -410,6 +419,24 @@ impl H4App {
                 let range = crate::settings::TEXT_ZOOM_RANGE;
                 self.settings.text_zoom = zoom.clamp(*range.start(), *range.end());
             }
+            Command::ToggleRuns => self.runs_open = !self.runs_open,
+            Command::PinRun(id) => {
+                if !self.runs.toggle_pin(id) {
+                    self.tell(
+                        ctx,
+                        format!(
+                            "At most {} runs can be pinned: unpin one first.",
+                            crate::run_library::MAX_PINNED
+                        ),
+                    );
+                }
+            }
+            Command::DeleteRun(id) => self.runs.remove(id),
+            Command::LoadRun(id) => self.load_run(id, ctx),
+            Command::ExportRuns => {
+                let result = export::save("h4-runs.csv", "text/csv", &self.runs.csv());
+                self.push_result(result);
+            }
             Command::ToggleFig13 => {
                 self.fig13 = match self.fig13 {
                     Some(_) => None,
@@ -437,6 +464,38 @@ impl H4App {
         self.tell(
             ctx,
             "Defaults restored: the paper's dynamic controller and gains, Tc = 0.84 s, no payload, torque saturation on.",
+        );
+    }
+
+    /// Puts the latest complete cycle of the run into the runs table (once per cycle).
+    fn record_run(&mut self) {
+        let completed = self.runner.metrics.completed;
+        if completed < self.cycles_recorded {
+            // A new run started (its count began again).
+            self.cycles_recorded = 0;
+        }
+        if completed == self.cycles_recorded || self.settings.mode != Mode::Adept {
+            return;
+        }
+        if let Some(last) = self.runner.metrics.last.as_ref() {
+            let settings = crate::run_library::RunSettings::of(&self.settings);
+            self.runs.record(settings, last, completed);
+        }
+        self.cycles_recorded = completed;
+    }
+
+    /// Puts a run's settings back and starts it from the cycle's start.
+    fn load_run(&mut self, id: u64, ctx: &egui::Context) {
+        let Some(entry) = self.runs.get(id) else {
+            return;
+        };
+        entry.settings.apply(&mut self.settings);
+        self.settings.mode = Mode::Adept;
+        self.restart_from_settings();
+        self.runner.playing = self.runner.sim().is_some();
+        self.tell(
+            ctx,
+            format!("Run #{id} loaded: its gains and scenario, from the start."),
         );
     }
 

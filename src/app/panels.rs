@@ -73,6 +73,7 @@ impl H4App {
     /// The help and Fig. 13 windows, when open.
     fn windows_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
         ui::help_window_ui(ctx, &mut self.help, out);
+        ui::runs_ui(ctx, &self.runs, &mut self.runs_open, out);
         if let Some(fig13) = self.fig13.as_mut() {
             fig13.advance();
             let mut open = true;
@@ -445,7 +446,12 @@ impl H4App {
                         style.text_styles.insert(egui::TextStyle::Small, body);
                     }
                 }
-                ui.horizontal_wrapped(|ui| ui::plot_options_ui(ui, &mut self.settings));
+                let runs = ui
+                    .horizontal_wrapped(|ui| ui::plot_options_ui(ui, &mut self.settings))
+                    .inner;
+                if runs {
+                    self.commands.push(Command::ToggleRuns);
+                }
                 let view = ui::PlotsView {
                     history: &self.runner.history,
                     previous: self

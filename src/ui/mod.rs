@@ -8,6 +8,7 @@ mod learn;
 mod metrics_panel;
 mod notices;
 mod plots;
+mod runs;
 mod target_panel;
 
 pub use controls::{
@@ -21,4 +22,5 @@ pub use learn::learn_ui;
 pub use metrics_panel::{metrics_ui, MetricsScope};
 pub use notices::{notice_ui, notices_ui, Notice};
 pub use plots::{plot_options_ui, plots_ui, PlotsView};
+pub use runs::runs_ui;
 pub use target_panel::{target_ui, TargetView};

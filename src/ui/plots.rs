@@ -314,7 +314,9 @@ fn path_chart_ui(
 
 /// The row above the plots: overlay, time window, which plots (or, presenting, the one plot),
 /// and the x–z plot's error magnification.
-pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) {
+/// Returns whether "Runs…" was clicked.
+pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) -> bool {
+    let mut runs_clicked = false;
     ui.checkbox(&mut s.overlay_previous, "Overlay previous run")
         .on_hover_text(Control::OverlayPrevious.tooltip());
     ui.add(
@@ -334,6 +336,13 @@ pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) {
             .response
             .on_hover_text(Control::PresentedPlot.tooltip());
     } else {
+        if ui
+            .button("Runs…")
+            .on_hover_text(Control::Runs.tooltip())
+            .clicked()
+        {
+            runs_clicked = true;
+        }
         ui.menu_button("Plots…", |ui| {
             for kind in PlotKind::ALL {
                 ui.checkbox(&mut s.shown_plots[kind.index()], kind.label());
@@ -342,6 +351,7 @@ pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) {
         .response
         .on_hover_text(Control::PlotSelection.tooltip());
     }
+    runs_clicked
 }
 
 /// A motion law's normalised profile over one segment, τ ∈ [0, 1]: position s, velocity
