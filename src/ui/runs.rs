@@ -10,7 +10,7 @@ pub fn runs_ui(ctx: &egui::Context, library: &RunLibrary, open: &mut bool, out: 
         .open(open)
         .collapsible(false)
         .resizable(true)
-        .default_width(760.0)
+        .default_width(1040.0)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {
                 ui.label("One row per setting tried, with its last complete cycle. Best in each column in green.");
