@@ -138,8 +138,6 @@ impl RunLibrary {
         for e in &self.entries {
             let (s, m) = (&e.settings, &e.metrics);
             let g = &s.gains;
-            let rms = m.rms_joint_error_rad.iter().fold(0.0_f64, |a, b| a.max(*b));
-            let plate = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
             let _ = writeln!(
                 out,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{:.4},{:.4},{:.4}",
@@ -160,8 +158,8 @@ impl RunLibrary {
                 u8::from(s.saturation),
                 e.cycles,
                 m.worst_joint_error_rad(),
-                rms,
-                plate,
+                m.worst_rms_joint_error_rad(),
+                m.worst_plate_error_m(),
                 m.worst_torque_nm(),
                 m.saturated_fraction,
                 m.peak_speed_rad_s,

@@ -129,6 +129,18 @@ impl H4App {
         }
     }
 
+    /// What the controls show of the run, read once per use.
+    fn controls_view(&self, ctx: &egui::Context) -> ui::ControlsView {
+        ui::ControlsView {
+            playing: self.runner.playing,
+            time_s: self.runner.time_s(),
+            has_sim: self.runner.sim().is_some(),
+            max_torque_nm: self.limits().max_torque_nm,
+            stability: self.stability(),
+            highlight: self.highlighted(ctx),
+        }
+    }
+
     /// The left panel: mode, target, playback, control, the paper's runs, share and export.
     /// Returns the target section's rectangle (for the browser test).
     fn controls_panel_ui(
@@ -136,15 +148,7 @@ impl H4App {
         ui: &mut egui::Ui,
         out: &mut Vec<Command>,
     ) -> Option<egui::Rect> {
-        let stability = self.stability();
-        let view = ui::ControlsView {
-            playing: self.runner.playing,
-            time_s: self.runner.time_s(),
-            has_sim: self.runner.sim().is_some(),
-            max_torque_nm: self.limits().max_torque_nm,
-            stability: stability.as_ref(),
-            highlight: self.highlighted(ui.ctx()),
-        };
+        let view = self.controls_view(ui.ctx());
         let mut target_rect = None;
         egui::Panel::left("controls")
             .resizable(true)
@@ -270,15 +274,7 @@ impl H4App {
                 ui.label(egui::RichText::new("H4 simulator").strong().size(16.0));
                 ui.separator();
                 if self.settings.mode.is_dynamic() {
-                    let view = ui::ControlsView {
-                        playing: self.runner.playing,
-                        time_s: self.runner.time_s(),
-                        has_sim: self.runner.sim().is_some(),
-                        max_torque_nm: self.limits().max_torque_nm,
-                        stability: None,
-                        highlight,
-                    };
-                    rects = ui::transport_ui(ui, &view, out);
+                    rects = ui::transport_ui(ui, &self.controls_view(ui.ctx()), out);
                 } else {
                     ui.label(self.settings.mode.label());
                 }

@@ -15,14 +15,14 @@ use crate::settings::{
 
 /// Read-only run state the controls show.
 #[derive(Clone, Copy, Debug)]
-pub struct ControlsView<'a> {
+pub struct ControlsView {
     pub playing: bool,
     pub time_s: f64,
     pub has_sim: bool,
     /// The motors' torque limit (N·m), from the parameters.
     pub max_torque_nm: f64,
     /// The sampled loop's stability for the gains set (None when it could not be estimated).
-    pub stability: Option<&'a h4_core::LoopStability>,
+    pub stability: Option<h4_core::LoopStability>,
     /// The control to point at (from the help), if any.
     pub highlight: Option<Control>,
 }
@@ -80,7 +80,7 @@ pub fn section(ui: &mut egui::Ui, title: &str, add: impl FnOnce(&mut egui::Ui)) 
 /// Play, Pause, Step, Reset and the time (dynamic modes), for the top bar.
 pub fn transport_ui(
     ui: &mut egui::Ui,
-    view: &ControlsView<'_>,
+    view: &ControlsView,
     out: &mut Vec<Command>,
 ) -> PlaybackRects {
     let mut rects = PlaybackRects::default();
@@ -111,7 +111,7 @@ pub fn transport_ui(
 }
 
 /// What drives the robot.
-pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView<'_>, out: &mut Vec<Command>) {
+pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView, out: &mut Vec<Command>) {
     let mut mode = s.mode;
     let combo = egui::ComboBox::from_label("Mode")
         .selected_text(mode.label())
@@ -131,7 +131,7 @@ pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView<'_>, out: &m
 pub fn playback_ui(
     ui: &mut egui::Ui,
     s: &mut Settings,
-    view: &ControlsView<'_>,
+    view: &ControlsView,
     out: &mut Vec<Command>,
 ) {
     let h = view.highlight;
@@ -198,7 +198,7 @@ pub fn playback_ui(
 pub fn control_ui(
     ui: &mut egui::Ui,
     s: &mut Settings,
-    view: &ControlsView<'_>,
+    view: &ControlsView,
     out: &mut Vec<Command>,
 ) {
     let h = view.highlight;
@@ -231,7 +231,7 @@ pub fn control_ui(
     if changed {
         out.push(Command::ApplySettings);
     }
-    stability_ui(ui, view.stability);
+    stability_ui(ui, view.stability.as_ref());
     let restore = ui.button("Restore defaults");
     if explained(ui, restore, Control::RestoreDefaults, h).clicked() {
         out.push(Command::RestoreDefaults);
@@ -329,7 +329,7 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&h4_core::LoopStability>) {
 }
 
 /// The paper's four runs, and the window comparing their torques.
-pub fn presets_ui(ui: &mut egui::Ui, view: &ControlsView<'_>, out: &mut Vec<Command>) {
+pub fn presets_ui(ui: &mut egui::Ui, view: &ControlsView, out: &mut Vec<Command>) {
     ui.horizontal_wrapped(|ui| {
         for (k, p) in Preset::ALL.into_iter().enumerate() {
             let b = ui.button(p.label()).on_hover_text(format!(
@@ -349,12 +349,7 @@ pub fn presets_ui(ui: &mut egui::Ui, view: &ControlsView<'_>, out: &mut Vec<Comm
 }
 
 /// Copy link, the run CSV (at a chosen interval) and the parameters JSON.
-pub fn share_ui(
-    ui: &mut egui::Ui,
-    s: &mut Settings,
-    view: &ControlsView<'_>,
-    out: &mut Vec<Command>,
-) {
+pub fn share_ui(ui: &mut egui::Ui, s: &mut Settings, view: &ControlsView, out: &mut Vec<Command>) {
     let h = view.highlight;
     ui.horizontal_wrapped(|ui| {
         let link = ui.button("Copy link");

@@ -40,9 +40,9 @@ fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
                 max_e,
                 format!("{:.2}", finite(m.worst_joint_error_rad() * 1e3)),
             );
-            let rms = m.rms_joint_error_rad.iter().fold(0.0_f64, |a, b| a.max(*b));
+            let rms = m.worst_rms_joint_error_rad();
             row(ui, rms_e, format!("{:.2}", finite(rms * 1e3)));
-            let plate_max = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
+            let plate_max = m.worst_plate_error_m();
             row(ui, plate, format!("{:.2}", finite(plate_max * 1e3)));
             let peak = m.worst_torque_nm();
             label(ui, torque);

@@ -372,7 +372,6 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         .windows(2)
         .map(|w| (w[1][2] - w[0][2]) * N as f64)
         .collect();
-    let peak = |f: &dyn Fn(usize) -> f64, n: usize| (0..n).map(|i| f(i).abs()).fold(0.0, f64::max);
     let series: [(&str, Vec<f64>, Color32); 4] = [
         ("s", values.iter().map(|v| v[0]).collect(), MOTOR_COLORS[0]),
         (
@@ -387,9 +386,11 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         ),
         ("jerk", jerk, MOTOR_COLORS[3]),
     ];
+    let peaks = series
+        .each_ref()
+        .map(|(_, ys, _)| ys.iter().map(|y| y.abs()).fold(0.0, f64::max));
     ui.horizontal_wrapped(|ui| {
-        for (name, ys, colour) in &series {
-            let p = peak(&|i| ys[i], ys.len());
+        for ((name, _, colour), p) in series.iter().zip(peaks) {
             ui.label(
                 egui::RichText::new(format!("— {name} (peak {p:.1})"))
                     .small()
@@ -406,8 +407,8 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         .include_y(1.0)
         .x_axis_label("τ")
         .show(ui, |plot_ui| {
-            for (name, ys, colour) in &series {
-                let p = peak(&|i| ys[i], ys.len()).max(f64::MIN_POSITIVE);
+            for ((name, ys, colour), p) in series.iter().zip(peaks) {
+                let p = p.max(f64::MIN_POSITIVE);
                 let points: PlotPoints<'_> = taus
                     .clone()
                     .zip(ys.iter())

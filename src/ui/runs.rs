@@ -56,8 +56,10 @@ fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
                 "peak τ (N·m)",
                 "saturated (%)",
             ] {
-                ui.strong(head)
-                    .on_hover_text(crate::help::meaning(head).unwrap_or(head));
+                let response = ui.strong(head);
+                if let Some(meaning) = crate::help::meaning(head) {
+                    response.on_hover_text(meaning);
+                }
             }
             ui.end_row();
             for (e, f) in library.entries().zip(&figures) {
@@ -118,12 +120,10 @@ fn actions_ui(ui: &mut egui::Ui, e: &crate::run_library::RunEntry, out: &mut Vec
 /// (%): lower is better for each.
 fn figures(m: &h4_core::Metrics) -> [f64; 5] {
     let finite = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
-    let rms = m.rms_joint_error_rad.iter().fold(0.0_f64, |a, b| a.max(*b));
-    let plate = m.max_plate_error_m.iter().fold(0.0_f64, |a, b| a.max(*b));
     [
         finite(m.worst_joint_error_rad() * 1e3),
-        finite(rms * 1e3),
-        finite(plate * 1e3),
+        finite(m.worst_rms_joint_error_rad() * 1e3),
+        finite(m.worst_plate_error_m() * 1e3),
         finite(m.worst_torque_nm()),
         finite(m.saturated_fraction * 100.0),
     ]

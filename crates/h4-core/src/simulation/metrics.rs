@@ -77,6 +77,16 @@ impl Metrics {
         self.max_joint_error_rad.into_iter().fold(0.0, f64::max)
     }
 
+    /// Largest RMS motor angle error over the motors (rad).
+    pub fn worst_rms_joint_error_rad(&self) -> f64 {
+        self.rms_joint_error_rad.into_iter().fold(0.0, f64::max)
+    }
+
+    /// Largest plate position error over the axes (m).
+    pub fn worst_plate_error_m(&self) -> f64 {
+        self.max_plate_error_m.into_iter().fold(0.0, f64::max)
+    }
+
     /// Largest peak torque over the motors (N·m).
     pub fn worst_torque_nm(&self) -> f64 {
         self.peak_torque_nm.into_iter().fold(0.0, f64::max)
