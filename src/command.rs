@@ -53,4 +53,14 @@ pub enum Command {
     LoadRun(u64),
     /// Download the runs table as CSV.
     ExportRuns,
+    /// Download every run (settings, metrics, signals) as JSON.
+    ExportRunsJson,
+    /// Overlay a run on the plots, or take it off.
+    ToggleOverlay(u64),
+    /// Show the recorded run at this instant (s): the live run pauses.
+    Scrub(f64),
+    /// Play or pause the recording from the timeline's cursor.
+    ToggleReplay,
+    /// Back from the recording to the live run.
+    LeaveReplay,
 }

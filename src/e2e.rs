@@ -26,6 +26,9 @@ pub struct WidgetRects {
     pub target_panel: Option<Rect>,
     /// Each plot drawn, as `plot_<name>`.
     pub plots: Vec<(PlotKind, Rect)>,
+    /// The timeline's slider under the plots, and its "Desired ghost" checkbox.
+    pub timeline: Option<Rect>,
+    pub ghost_toggle: Option<Rect>,
 }
 
 /// What the app reports each line.
@@ -50,6 +53,12 @@ pub struct UiState {
     pub workspace_outline: usize,
     /// Presentation mode is on.
     pub presentation: bool,
+    /// The recorded instant shown, while replaying (s).
+    pub replay_t_s: Option<f64>,
+    /// The desired ghost is drawn.
+    pub desired_ghost: bool,
+    /// Runs in the runs table.
+    pub runs: usize,
     pub widgets: WidgetRects,
 }
 
@@ -111,6 +120,8 @@ impl Reporter {
             ("leg3_mode", w.leg3_mode),
             ("workspace_toggle", w.workspace_toggle),
             ("target_panel", w.target_panel),
+            ("timeline", w.timeline),
+            ("ghost_toggle", w.ghost_toggle),
         ] {
             if let Some(r) = rect {
                 widgets.insert(name.to_owned(), rect_json(r, zoom));
@@ -134,6 +145,8 @@ impl Reporter {
             "target_error": state.target_error,
             "workspace_outline": state.workspace_outline,
             "presentation": state.presentation,
+            "desired_ghost": state.desired_ghost,
+            "runs": state.runs,
             "screen": [ctx.content_rect().width(), ctx.content_rect().height()],
             "zoom": ctx.zoom_factor(),
             "widgets": widgets,
@@ -141,6 +154,10 @@ impl Reporter {
         // Absent until a frame has been timed (a null would read as a broken value).
         if let (Some(ms), Some(map)) = (state.frame_cpu_ms, json.as_object_mut()) {
             map.insert("frame_cpu_ms".to_owned(), serde_json::json!(ms));
+        }
+        // Absent while the live run is shown.
+        if let (Some(t), Some(map)) = (state.replay_t_s, json.as_object_mut()) {
+            map.insert("replay_t_s".to_owned(), serde_json::json!(t));
         }
         log::info!("H4_UI {json}");
     }

@@ -20,7 +20,7 @@ pub enum TargetError {
 /// Why an export did not happen.
 #[derive(Debug, thiserror::Error)]
 pub enum ExportError {
-    #[error("the parameters cannot be written as JSON")]
+    #[error("the data cannot be written as JSON")]
     Json(#[from] serde_json::Error),
     #[error("could not write {path}")]
     Write {

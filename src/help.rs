@@ -100,12 +100,20 @@ pub enum Control {
     ControlsPanel,
     /// Show or hide the side panel (metrics or kinematics, by mode).
     SidePanel,
+    /// Play or pause the recording (the timeline).
+    Replay,
+    /// The timeline's slider: the recorded instant shown.
+    Timeline,
+    /// The recording's playback speed.
+    ReplaySpeed,
+    /// The desired robot as a ghost, the actual one with its error magnified.
+    DesiredGhost,
 }
 
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 54] = [
+    pub const ALL: [Self; 58] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -160,6 +168,10 @@ impl Control {
         Self::PathErrorScale,
         Self::ControlsPanel,
         Self::SidePanel,
+        Self::Replay,
+        Self::Timeline,
+        Self::ReplaySpeed,
+        Self::DesiredGhost,
     ];
 
     /// A short name, as on screen where the control has one ("Kp", "Cycle time").
@@ -220,6 +232,10 @@ impl Control {
             Self::PathErrorScale => "Error scale",
             Self::ControlsPanel => "Controls",
             Self::SidePanel => "Side panel",
+            Self::Replay => "Replay",
+            Self::Timeline => "Timeline",
+            Self::ReplaySpeed => "Replay speed",
+            Self::DesiredGhost => "Desired ghost",
         }
     }
 
@@ -234,8 +250,10 @@ impl Control {
     #[cfg_attr(not(test), allow(dead_code))] // the rule's data: only the tests read it
     pub fn unit(self) -> Option<&'static str> {
         match self {
-            Self::PlaybackSpeed | Self::Kd | Self::PathErrorScale => Some("no unit"),
-            Self::CycleTime | Self::PlotWindow => Some("s"),
+            Self::PlaybackSpeed | Self::Kd | Self::PathErrorScale | Self::ReplaySpeed => {
+                Some("no unit")
+            }
+            Self::CycleTime | Self::PlotWindow | Self::Timeline => Some("s"),
             Self::PlateTurn | Self::TargetAlpha => Some("°"),
             Self::Kp => Some("1/s"),
             Self::Kv => Some("N·m·s/rad"),
@@ -304,7 +322,11 @@ impl Control {
             Self::PathPlot => "The plate's desired and actual path in the x–z plane, seen from the front, as in the paper's panels (d).",
             Self::ControlsPanel => "Show or hide the controls panel.",
             Self::SidePanel => "Show or hide the side panel: the metrics in the dynamic modes, the kinematics in the kinematic mode.",
-            Self::PathErrorScale => "How much the x–z plot magnifies the tracking error (no unit): 1, 10, 100 or 1000, so that a tiny error can be seen.",
+            Self::PathErrorScale => "How much the x–z plot and the 3D view's desired ghost magnify the tracking error (no unit): 1, 10, 100 or 1000, so that a tiny error can be seen.",
+            Self::Replay => "Play the recorded run back from the timeline's cursor, at the replay speed; Play goes back to the live run.",
+            Self::Timeline => "The recorded instant shown (s): drag to move the 3D robot to what it did then; every chart marks it.",
+            Self::ReplaySpeed => "Simulated seconds per real second when the recording plays back (no unit), 0.01 to 1.",
+            Self::DesiredGhost => "Draw where the robot should be (θd, Xd) as a ghost, and the real robot with its error magnified by the error scale, so a lag of a few mrad shows.",
         }
     }
 }
@@ -314,6 +336,10 @@ impl Control {
 #[cfg_attr(not(test), allow(dead_code))] // only the tests read it
 pub const UI_ONLY: &[Control] = &[
     Control::Runs,
+    Control::Replay,
+    Control::Timeline,
+    Control::ReplaySpeed,
+    Control::DesiredGhost,
     Control::Play,
     Control::Pause,
     Control::Step,
@@ -718,6 +744,7 @@ mod tests {
     /// The numbers the tooltips state, against the constants the UI uses.
     #[test]
     fn tooltip_numbers_match_the_app() {
+        use crate::replay::REPLAY_SPEEDS;
         use crate::settings::{
             CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE,
             ROTATION_RANGE_DEG, TARGET_BOUNDS,
@@ -736,6 +763,13 @@ mod tests {
                 format!("{} ms", crate::runner::STEP_DURATION_S * 1e3),
             ),
             (Control::PlaybackSpeed, range(&PLAYBACK_SPEED_RANGE, same)),
+            (
+                Control::ReplaySpeed,
+                range(
+                    &(REPLAY_SPEEDS[0]..=REPLAY_SPEEDS[REPLAY_SPEEDS.len() - 1]),
+                    same,
+                ),
+            ),
             (Control::CycleTime, range(&CYCLE_TIME_RANGE_S, same)),
             (Control::PlateTurn, range(&ROTATION_RANGE_DEG, same)),
             (Control::Payload, range(&PAYLOAD_RANGE_KG, same)),

@@ -4,6 +4,8 @@
 use egui_plot::PlotPoint;
 use h4_core::StepRecord;
 
+use crate::run_library::RunSignals;
+
 /// Motors, plate axes.
 pub const MOTORS: usize = 4;
 pub const AXES: usize = 3;
@@ -31,6 +33,18 @@ impl Series {
 
     pub fn len(&self) -> usize {
         self.points.len()
+    }
+
+    /// The value of the point nearest `x` (0 when empty).
+    fn nearest(&self, x: f64) -> f64 {
+        let after = self.points.partition_point(|p| p.x < x);
+        let before = after.checked_sub(1).and_then(|i| self.points.get(i));
+        match (before, self.points.get(after)) {
+            (Some(a), Some(b)) if (x - a.x) <= (b.x - x) => a.y,
+            (_, Some(b)) => b.y,
+            (Some(a), None) => a.y,
+            (None, None) => 0.0,
+        }
     }
 
     /// The points in [from_x, to_x] reduced to at most two per column of `columns` equal
@@ -93,25 +107,42 @@ impl PathTrace {
     }
 
     /// The desired path and the actual one with its error magnified `scale` times
-    /// (desired − scale·error), from `from_t_s` on, thinned to at most `max_points` each.
-    pub fn since(
+    /// (desired − scale·error), over [`from_t_s`, `to_t_s`], thinned to at most `max_points`
+    /// each.
+    pub fn between(
         &self,
         from_t_s: f64,
+        to_t_s: f64,
         scale: f64,
         max_points: usize,
     ) -> (Vec<PlotPoint>, Vec<PlotPoint>) {
         let start = self.t_s.partition_point(|t| *t < from_t_s);
-        let count = self.t_s.len() - start;
-        let stride = count.div_ceil(max_points.max(1)).max(1);
-        let picked = (start..self.t_s.len()).step_by(stride);
+        let end = self.t_s.partition_point(|t| *t <= to_t_s).max(start);
+        let stride = (end - start).div_ceil(max_points.max(1)).max(1);
+        let picked = (start..end).step_by(stride);
         let desired: Vec<PlotPoint> = picked.clone().map(|k| self.desired_mm[k]).collect();
-        let actual = picked
-            .map(|k| {
-                let (d, e) = (self.desired_mm[k], self.error_mm[k]);
-                PlotPoint::new(d.x - scale * e[0], d.y - scale * e[1])
-            })
-            .collect();
+        let actual = picked.map(|k| self.magnified(k, scale)).collect();
         (desired, actual)
+    }
+
+    fn magnified(&self, k: usize, scale: f64) -> PlotPoint {
+        let (d, e) = (self.desired_mm[k], self.error_mm[k]);
+        PlotPoint::new(d.x - scale * e[0], d.y - scale * e[1])
+    }
+
+    /// The desired and magnified actual points of the sample nearest `t_s`.
+    pub fn at(&self, t_s: f64, scale: f64) -> Option<(PlotPoint, PlotPoint)> {
+        let after = self.t_s.partition_point(|t| *t < t_s);
+        let k = [after.checked_sub(1), Some(after)]
+            .into_iter()
+            .flatten()
+            .filter(|&k| k < self.t_s.len())
+            .min_by(|&a, &b| {
+                (self.t_s[a] - t_s)
+                    .abs()
+                    .total_cmp(&(self.t_s[b] - t_s).abs())
+            })?;
+        Some((self.desired_mm[k], self.magnified(k, scale)))
     }
 }
 
@@ -183,6 +214,35 @@ impl History {
     pub fn latest_t_s(&self) -> Option<f64> {
         self.last_t_s.is_finite().then_some(self.last_t_s)
     }
+
+    /// Every series over [from, to] (s), `n` samples each at the middle of `n` equal parts
+    /// (the nearest kept sample to each), as a run library entry keeps them. None when the
+    /// history does not cover the span.
+    pub fn resampled(&self, (from, to): (f64, f64), n: usize) -> Option<RunSignals> {
+        let first = self.joint_error_mrad[0].points.first()?.x;
+        let span_ok = to > from && first <= from + self.sample_period_s && n > 0;
+        if !span_ok || self.last_t_s < to - self.sample_period_s {
+            return None;
+        }
+        let series = self
+            .joint_error_mrad
+            .iter()
+            .chain(&self.plate_error_mm)
+            .chain(&self.torque_nm)
+            .chain(&self.speed_rad_s);
+        let dt = (to - from) / n as f64;
+        let values = series
+            .map(|s| {
+                (0..n)
+                    .map(|k| s.nearest(from + (k as f64 + 0.5) * dt) as f32)
+                    .collect()
+            })
+            .collect();
+        Some(RunSignals {
+            cycle_s: to - from,
+            values,
+        })
+    }
 }
 
 #[cfg(test)]
@@ -215,15 +275,22 @@ mod tests {
             let t = f64::from(k);
             path.push(t, [t, -520.0], [0.01, -0.02], 1000);
         }
-        let (desired, actual) = path.since(50.0, 100.0, 1000);
+        let (desired, actual) = path.between(50.0, f64::INFINITY, 100.0, 1000);
         assert_eq!(desired.len(), 50);
         assert_eq!(desired[0].x, 50.0);
         assert!((actual[0].x - 49.0).abs() < 1e-12, "{:?}", actual[0]);
         assert!((actual[0].y - (-518.0)).abs() < 1e-12, "{:?}", actual[0]);
         // Thinned to the points asked for, still spanning the window.
-        let (thin, _) = path.since(0.0, 1.0, 10);
+        let (thin, _) = path.between(0.0, f64::INFINITY, 1.0, 10);
         assert!(thin.len() <= 10, "{}", thin.len());
         assert!(thin.last().is_some_and(|p| p.x >= 90.0));
+        // A window ending early stops there; the cursor's sample is the nearest one.
+        let (early, _) = path.between(10.0, 20.0, 1.0, 1000);
+        assert_eq!((early.len(), early.last().map(|p| p.x)), (11, Some(20.0)));
+        let (d, a) = path.at(30.4, 100.0).unwrap();
+        assert_eq!(d.x, 30.0);
+        assert!((a.y - (-518.0)).abs() < 1e-12, "{a:?}");
+        assert!(PathTrace::default().at(1.0, 1.0).is_none());
     }
 
     #[test]

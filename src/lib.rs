@@ -3,6 +3,7 @@
 //! The app crate: UI, 3D view and wiring to `h4-core`. The binaries in `main.rs` stay thin.
 
 mod app;
+mod autosave;
 mod clipboard;
 mod command;
 mod e2e;
@@ -14,8 +15,10 @@ mod history;
 mod layout;
 mod lessons;
 mod link;
+mod memory_storage;
 mod paper_torques;
 mod presets;
+mod replay;
 mod robot_scene;
 mod run_library;
 mod runner;
@@ -35,6 +38,7 @@ pub use lessons::{
 };
 pub use link::decode as decode_link;
 pub use link::encode as encode_link;
+pub use memory_storage::MemoryStorage;
 pub use settings::Mode;
 pub use settings::Settings;
 pub use settings::{KinematicsViews, LawChoice, LessonProgress, PlotKind};

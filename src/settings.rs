@@ -163,8 +163,14 @@ pub struct Settings {
     pub text_zoom: f32,
     /// Simulated time between rows of the run CSV (ms).
     pub csv_interval_ms: f64,
-    /// Error magnification of the x–z path plot, one of [`PATH_ERROR_SCALES`].
+    /// Error magnification of the x–z path plot and of the 3D robot against its desired
+    /// ghost, one of [`PATH_ERROR_SCALES`].
     pub path_error_scale: u16,
+    /// Draw a ghost of the desired robot (θd, Xd) and the actual one with its error magnified.
+    pub desired_ghost: bool,
+    /// Playback speed of the recording (simulated s per wall s), one of
+    /// [`crate::replay::REPLAY_SPEEDS`].
+    pub replay_speed: f64,
 }
 
 /// The Adept cycle's motion law, as the user picks it.
@@ -320,6 +326,8 @@ impl Default for Settings {
             text_zoom: 1.0,
             csv_interval_ms: 1.0,
             path_error_scale: 100,
+            desired_ghost: false,
+            replay_speed: 0.1,
         }
     }
 }
@@ -353,6 +361,9 @@ impl Settings {
         if !PATH_ERROR_SCALES.contains(&self.path_error_scale) {
             self.path_error_scale = d.path_error_scale;
         }
+        if !crate::replay::REPLAY_SPEEDS.contains(&self.replay_speed) {
+            self.replay_speed = d.replay_speed;
+        }
         self
     }
 
@@ -380,6 +391,8 @@ impl Settings {
             text_zoom: self.text_zoom,
             csv_interval_ms: self.csv_interval_ms,
             path_error_scale: self.path_error_scale,
+            desired_ghost: self.desired_ghost,
+            replay_speed: self.replay_speed,
             plot_window_s: self.plot_window_s,
             overlay_previous: self.overlay_previous,
             lesson: self.lesson,

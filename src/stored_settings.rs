@@ -32,24 +32,8 @@ mod tests {
     use eframe::Storage as _;
 
     use super::*;
+    use crate::memory_storage::MemoryStorage;
     use h4_core::ControllerKind;
-
-    /// eframe's storage reduced to a map, as localStorage is on the web.
-    #[derive(Debug, Default)]
-    struct MemoryStorage(std::collections::BTreeMap<String, String>);
-
-    impl eframe::Storage for MemoryStorage {
-        fn get_string(&self, key: &str) -> Option<String> {
-            self.0.get(key).cloned()
-        }
-        fn set_string(&mut self, key: &str, value: String) {
-            self.0.insert(key.to_owned(), value);
-        }
-        fn remove_string(&mut self, key: &str) {
-            self.0.remove(key);
-        }
-        fn flush(&mut self) {}
-    }
 
     #[test]
     fn stored_settings_load_back() {

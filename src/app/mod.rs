@@ -66,6 +66,10 @@ pub struct H4App {
     )>,
     /// Which assembly mode is drawn solid (the robot's own when out of range).
     assembly_pick: usize,
+    /// The cursor into the recorded run, while the user looks back at it.
+    replay: Option<crate::replay::Replay>,
+    /// When settings and runs were last written to the browser's storage.
+    saved: crate::autosave::SaveTracker,
 }
 
 /// How long a control the help points at stays outlined (s).
@@ -87,9 +91,8 @@ impl H4App {
         // The app owns the zoom (text size, presentation, screen size; see `apply_zoom`) and
         // reads Ctrl + / Ctrl − / Ctrl 0 itself (`shortcuts.rs`).
         cc.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
-        let stored = cc.storage.and_then(Settings::load).unwrap_or_default();
         let link = page_link();
-        let mut app = Self::from_link(stored, link.as_deref());
+        let mut app = Self::from_storage(cc.storage, link.as_deref());
         if link.is_some_and(|l| !l.trim_start_matches('#').is_empty()) {
             // Read once: from now on the settings persist as usual, so a reload keeps the
             // user's changes instead of reapplying the link (or its error notice).
@@ -106,6 +109,17 @@ impl H4App {
                 format!("{:?} · {} · {samples}× MSAA", info.backend, info.name)
             };
             log::info!("3D view on {}", app.backend);
+        }
+        app
+    }
+
+    /// The app as stored (settings and runs), overridden by a scenario link if any; without a
+    /// GPU until [`Self::new`] installs one.
+    pub fn from_storage(storage: Option<&dyn eframe::Storage>, link: Option<&str>) -> Self {
+        let stored = storage.and_then(Settings::load).unwrap_or_default();
+        let mut app = Self::from_link(stored, link);
+        if let Some(runs) = storage.and_then(crate::run_library::RunLibrary::load) {
+            app.runs = runs;
         }
         app
     }
@@ -144,6 +158,8 @@ impl H4App {
             map_texture: ui::MapTexture::default(),
             assembly: None,
             assembly_pick: 0,
+            replay: None,
+            saved: crate::autosave::SaveTracker::default(),
         };
         if app.robot.is_none() {
             app.notices
@@ -199,6 +215,14 @@ impl H4App {
         self.runner.playing
     }
 
+    /// The runs table's runs, oldest first, by their shown titles ("#id name").
+    pub fn run_titles(&self) -> Vec<String> {
+        self.runs
+            .entries()
+            .map(crate::run_library::RunEntry::title)
+            .collect()
+    }
+
     /// Samples held by the live plots.
     pub fn plot_points(&self) -> usize {
         self.runner.history.len()
@@ -222,9 +246,25 @@ impl H4App {
         self.kinematic.as_ref()?.last_good.beyond_stops
     }
 
+    /// The recorded instant shown, while looking back at the recording.
+    pub fn replay_t_s(&self) -> Option<f64> {
+        self.replay.map(|r| r.t_s)
+    }
+
+    /// The record drawn (dynamic modes): the replay cursor's, else the live run's latest.
+    fn shown_record(&self) -> Option<h4_core::StepRecord> {
+        if let Some(replay) = self.replay {
+            return crate::replay::record_at(self.runner.records(), replay.t_s).copied();
+        }
+        self.runner.sim().map(|sim| *sim.last_record())
+    }
+
     /// Motor angles and plate pose of the configuration drawn now.
     fn displayed(&self) -> Option<(DVec4, PlatePose)> {
         if self.settings.mode.is_dynamic() {
+            if let Some(r) = self.replay.and_then(|_| self.shown_record()) {
+                return Some((r.theta, r.pose));
+            }
             let s = self.runner.sim()?.state();
             Some((s.theta, s.pose))
         } else {
@@ -239,6 +279,7 @@ impl H4App {
         self.frame_clock.start();
         let dt = ctx.input(|i| f64::from(i.stable_dt));
         self.runner.frame(dt, &self.settings);
+        self.advance_replay(ctx, dt);
         self.record_run();
         if self.runner.playing {
             ctx.request_repaint();
@@ -259,6 +300,21 @@ impl H4App {
                     ctx.request_repaint();
                 }
             }
+        }
+    }
+
+    /// Moves the replay cursor (while the recording plays); live play or an empty recording
+    /// ends the replay.
+    fn advance_replay(&mut self, ctx: &egui::Context, wall_dt_s: f64) {
+        let span = crate::replay::span(self.runner.records());
+        let (Some(replay), Some(span), false) = (self.replay.as_mut(), span, self.runner.playing)
+        else {
+            self.replay = None;
+            return;
+        };
+        replay.advance(wall_dt_s, self.settings.replay_speed, span);
+        if replay.playing {
+            ctx.request_repaint();
         }
     }
 
@@ -437,6 +493,56 @@ impl H4App {
                 let result = export::save("h4-runs.csv", "text/csv", &self.runs.csv());
                 self.push_result(result);
             }
+            Command::ExportRunsJson => {
+                let result = self
+                    .runs
+                    .json()
+                    .map_err(ExportError::from)
+                    .and_then(|json| export::save("h4-runs.json", "application/json", &json));
+                self.push_result(result);
+            }
+            Command::ToggleOverlay(id) => {
+                if !self.runs.toggle_overlay(id) {
+                    self.tell(
+                        ctx,
+                        format!(
+                            "At most {} runs can be overlaid: take one off first.",
+                            crate::run_library::MAX_OVERLAID
+                        ),
+                    );
+                }
+            }
+            Command::Scrub(t_s) => {
+                self.runner.playing = false;
+                let playing = self.replay.is_some_and(|r| r.playing);
+                self.replay = Some(crate::replay::Replay { t_s, playing });
+            }
+            Command::ToggleReplay => {
+                self.runner.playing = false;
+                let span = crate::replay::span(self.runner.records());
+                let window_start =
+                    |(first, last): (f64, f64)| (last - self.settings.plot_window_s).max(first);
+                self.replay = match (self.replay, span) {
+                    // At the end: again from the start of what the charts show.
+                    (Some(r), Some(span)) if !r.playing && r.t_s >= span.1 => {
+                        Some(crate::replay::Replay {
+                            t_s: window_start(span),
+                            playing: true,
+                        })
+                    }
+                    (Some(r), _) => Some(crate::replay::Replay {
+                        playing: !r.playing,
+                        ..r
+                    }),
+                    // From the start of what the charts show.
+                    (None, Some(span)) => Some(crate::replay::Replay {
+                        t_s: window_start(span),
+                        playing: true,
+                    }),
+                    (None, None) => None,
+                };
+            }
+            Command::LeaveReplay => self.replay = None,
             Command::ToggleFig13 => {
                 self.fig13 = match self.fig13 {
                     Some(_) => None,
@@ -479,7 +585,13 @@ impl H4App {
         }
         if let Some(last) = self.runner.metrics.last.as_ref() {
             let settings = crate::run_library::RunSettings::of(&self.settings);
-            self.runs.record(settings, last, completed);
+            let tc = self.settings.cycle_time_s;
+            let cycle = ((completed - 1) as f64 * tc, completed as f64 * tc);
+            let signals = self
+                .runner
+                .history
+                .resampled(cycle, crate::run_library::SIGNAL_SAMPLES);
+            self.runs.record(settings, last, completed, signals);
         }
         self.cycles_recorded = completed;
     }
@@ -671,8 +783,15 @@ impl H4App {
 }
 
 impl eframe::App for H4App {
-    fn logic(&mut self, ctx: &egui::Context, _frame: &mut eframe::Frame) {
+    fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         self.tick(ctx);
+        // Stored a little after a change (`autosave.rs`), not only every 30 s.
+        let now = ctx.input(|i| i.time);
+        if self.saved.due(now, &self.settings, &self.runs) {
+            if let Some(storage) = frame.storage_mut() {
+                eframe::App::save(self, storage);
+            }
+        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
@@ -686,6 +805,7 @@ impl eframe::App for H4App {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         self.settings.store(storage);
+        self.runs.store(storage);
     }
 }
 

@@ -43,7 +43,10 @@ impl H4App {
             }
             // Without the side panel the metrics take a cell beside the plots.
             let metrics_beside = !side && !self.settings.presentation;
-            widgets.plots = self.plots_panel_ui(ui, metrics_beside);
+            let timeline;
+            (widgets.plots, timeline) = self.plots_panel_ui(ui, metrics_beside);
+            widgets.timeline = timeline.slider;
+            widgets.ghost_toggle = timeline.ghost;
         } else if side {
             let rects = self.kinematics_panel_ui(ui, &mut out);
             widgets.leg3_mode = rects.leg3_mode;
@@ -73,7 +76,7 @@ impl H4App {
     /// The help and Fig. 13 windows, when open.
     fn windows_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
         ui::help_window_ui(ctx, &mut self.help, out);
-        ui::runs_ui(ctx, &self.runs, &mut self.runs_open, out);
+        ui::runs_ui(ctx, &mut self.runs, &mut self.runs_open, out);
         if let Some(fig13) = self.fig13.as_mut() {
             fig13.advance();
             let mut open = true;
@@ -108,6 +111,9 @@ impl H4App {
                     0
                 },
                 presentation: self.settings.presentation,
+                replay_t_s: self.replay_t_s(),
+                desired_ghost: self.ghost().is_some(),
+                runs: self.runs.len(),
                 widgets,
             },
         );
@@ -134,6 +140,7 @@ impl H4App {
         ui::ControlsView {
             playing: self.runner.playing,
             time_s: self.runner.time_s(),
+            replay_t_s: self.replay_t_s(),
             has_sim: self.runner.sim().is_some(),
             max_torque_nm: self.limits().max_torque_nm,
             stability: self.stability(),
@@ -414,12 +421,13 @@ impl H4App {
         ui::metrics_ui(ui, &self.runner.metrics, &scope, max_torque);
     }
 
-    /// The plots, sharing out the height left below the 3D view. Returns each plot's rectangle.
+    /// The plots and the timeline under them, sharing out the height left below the 3D view.
+    /// Returns each plot's rectangle and the timeline slider's.
     fn plots_panel_ui(
         &mut self,
         ui: &mut egui::Ui,
         metrics_beside: bool,
-    ) -> Vec<(PlotKind, egui::Rect)> {
+    ) -> (Vec<(PlotKind, egui::Rect)>, ui::TimelineRects) {
         let limits = self.limits();
         let presenting = self.settings.presentation;
         let height = crate::layout::plots_height(ui.available_height(), presenting);
@@ -442,12 +450,41 @@ impl H4App {
                         style.text_styles.insert(egui::TextStyle::Small, body);
                     }
                 }
+                let overlays: Vec<ui::PlotOverlay<'_>> = self
+                    .runs
+                    .overlaid()
+                    .map(|(_, signals, c)| ui::PlotOverlay {
+                        signals,
+                        colour: ui::overlay_colour(c),
+                    })
+                    .collect();
+                let titles: Vec<(String, egui::Color32)> = self
+                    .runs
+                    .overlaid()
+                    .map(|(e, _, c)| (e.title(), ui::overlay_colour(c)))
+                    .collect();
+                let settings = &mut self.settings;
                 let runs = ui
-                    .horizontal_wrapped(|ui| ui::plot_options_ui(ui, &mut self.settings))
+                    .horizontal_wrapped(|ui| {
+                        let runs = ui::plot_options_ui(ui, settings);
+                        ui::overlay_legend_ui(ui, &titles);
+                        runs
+                    })
                     .inner;
                 if runs {
                     self.commands.push(Command::ToggleRuns);
                 }
+                let timeline = egui::Panel::bottom("timeline")
+                    .frame(egui::Frame::NONE)
+                    .show(ui, |ui| {
+                        let view = ui::TimelineView {
+                            span: crate::replay::span(self.runner.records()),
+                            replay: self.replay,
+                            live_t_s: self.runner.time_s(),
+                        };
+                        ui::timeline_ui(ui, view, &mut self.settings, &mut self.commands)
+                    })
+                    .inner;
                 let view = ui::PlotsView {
                     history: &self.runner.history,
                     previous: self
@@ -456,12 +493,14 @@ impl H4App {
                         .then_some(self.runner.previous.as_ref())
                         .flatten(),
                     window_s: self.settings.plot_window_s,
-                    follow: self.runner.playing,
+                    follow: self.runner.playing || self.replay.is_some(),
                     max_torque_nm: limits.max_torque_nm,
                     rated_speed_rad_s: limits.rated_speed_rad_s,
                     shown: &shown,
                     line_scale: if presenting { 2.0 } else { 1.0 },
                     path_error_scale: self.settings.path_error_scale,
+                    cursor_s: self.replay.map(|r| r.t_s),
+                    overlays: &overlays,
                 };
                 let extra = metrics_beside.then_some(|ui: &mut egui::Ui| {
                     ui.spacing_mut().item_spacing.y = 1.0;
@@ -473,7 +512,7 @@ impl H4App {
                 if let Some(k) = path_scale {
                     self.settings.path_error_scale = k;
                 }
-                rects
+                (rects, timeline)
             })
             .inner
     }

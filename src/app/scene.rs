@@ -40,6 +40,23 @@ impl H4App {
         let corner = o + glam::Vec3::new(0.3, -0.05, 0.0);
         let grid = format!("grid {:.0} mm", f64::from(robot_scene::GRID_STEP_M) * 1e3);
         text(corner, &grid, 13.0, egui::Color32::from_gray(170));
+        if let Some(drawn) = self.ghost() {
+            let k = self.settings.path_error_scale;
+            let words = if drawn.magnification_refused {
+                format!(
+                    "Yellow ghost: desired. Error ×{k} would leave the workspace: robot as it is"
+                )
+            } else {
+                format!("Yellow ghost: desired. Robot: error ×{k}")
+            };
+            painter.text(
+                response.rect.left_bottom() + egui::vec2(8.0, -8.0),
+                egui::Align2::LEFT_BOTTOM,
+                words,
+                egui::FontId::proportional(14.0),
+                ui::DESIRED_PATH,
+            );
+        }
     }
 
     pub(super) fn build_scene(&self) -> (Scene, Vec<Handle>) {
@@ -49,6 +66,9 @@ impl H4App {
             let pose = self
                 .add_assembly_ghosts(&mut scene, robot, theta)
                 .unwrap_or(pose);
+            let (theta, pose) = self
+                .add_desired_ghost(&mut scene, robot)
+                .unwrap_or((theta, pose));
             let rod_spacing_m = robot.params().geometry.rod_spacing_m;
             let kinematic = self.settings.mode == Mode::Kinematic;
             let configuration = robot.configuration(theta, &pose);
@@ -117,6 +137,32 @@ impl H4App {
             }
         }
         modes.as_slice().get(self.assembly_pick).map(|m| m.pose)
+    }
+
+    /// With "Desired ghost" on (dynamic modes): the record shown, with its error magnified
+    /// by the error scale.
+    pub(super) fn ghost(&self) -> Option<crate::replay::Drawn> {
+        if !(self.settings.desired_ghost && self.settings.mode.is_dynamic()) {
+            return None;
+        }
+        let robot = self.robot.as_ref()?;
+        let record = self.shown_record()?;
+        let scale = f64::from(self.settings.path_error_scale);
+        Some(crate::replay::drawn(
+            robot,
+            &record,
+            scale,
+            self.settings.working_mode,
+        ))
+    }
+
+    /// The desired robot as a ghost (in the desired path's colour); returns the actual robot
+    /// to draw solid, its error magnified.
+    fn add_desired_ghost(&self, scene: &mut Scene, robot: &Robot) -> Option<(DVec4, PlatePose)> {
+        let drawn = self.ghost()?;
+        let (theta_d, pose_d) = drawn.desired;
+        robot_scene::add_ghost(scene, &robot.points(theta_d, &pose_d), ui::DESIRED_PATH);
+        Some((drawn.theta, drawn.pose))
     }
 
     /// Ellipsoids at the tool and the workspace outline, when shown.

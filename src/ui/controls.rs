@@ -18,6 +18,8 @@ use crate::settings::{
 pub struct ControlsView {
     pub playing: bool,
     pub time_s: f64,
+    /// The recorded instant shown, while replaying (s).
+    pub replay_t_s: Option<f64>,
     pub has_sim: bool,
     /// The motors' torque limit (N·m), from the parameters.
     pub max_torque_nm: f64,
@@ -106,7 +108,12 @@ pub fn transport_ui(
     if explained(ui, reset, Control::Reset, h).clicked() {
         out.push(Command::Reset);
     }
-    ui.monospace(format!("t = {:.3} s", view.time_s));
+    match view.replay_t_s {
+        Some(t) => ui
+            .monospace(format!("replay t = {t:.3} s (live {:.3} s)", view.time_s))
+            .on_hover_text("The robot and the charts show the recording at the timeline's cursor; Play or Live goes back to the live run"),
+        None => ui.monospace(format!("t = {:.3} s", view.time_s)),
+    };
     rects
 }
 

@@ -10,6 +10,7 @@ mod notices;
 mod plots;
 mod runs;
 mod target_panel;
+mod timeline;
 
 pub use controls::{
     control_ui, explained, mode_ui, playback_ui, presets_ui, section, share_ui, transport_ui,
@@ -21,6 +22,9 @@ pub use kinematics_panel::{kinematics_ui, KinematicsRects, KinematicsView, MapTe
 pub use learn::learn_ui;
 pub use metrics_panel::{metrics_ui, MetricsScope};
 pub use notices::{notice_ui, notices_ui, Notice};
-pub use plots::{plot_options_ui, plots_ui, PlotsView};
-pub use runs::runs_ui;
+pub use plots::{
+    overlay_legend_ui, plot_options_ui, plots_ui, PlotOverlay, PlotsView, DESIRED_PATH,
+};
+pub use runs::{overlay_colour, runs_ui};
 pub use target_panel::{target_ui, TargetView};
+pub use timeline::{timeline_ui, TimelineRects, TimelineView};

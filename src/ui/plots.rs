@@ -6,6 +6,7 @@ use egui_plot::{GridInput, GridMark, HLine, Line, Plot, PlotPoints};
 
 use crate::help::Control;
 use crate::history::{History, Series};
+use crate::run_library::{RunSignals, SignalGroup};
 use crate::settings::{PlotKind, Settings, PATH_ERROR_SCALES};
 
 const MOTOR_COLORS: [Color32; 4] = [
@@ -36,7 +37,33 @@ pub struct PlotsView<'a> {
     pub line_scale: f32,
     /// The x–z path plot draws the actual path with its error magnified this many times.
     pub path_error_scale: u16,
+    /// The replay cursor (s): marked on every chart, which centre their window on it.
+    pub cursor_s: Option<f64>,
+    /// Runs from the library drawn over the time charts, each in its colour.
+    pub overlays: &'a [PlotOverlay<'a>],
 }
+
+/// A library run drawn over the time charts: its cycle repeated from t = 0.
+#[derive(Clone, Copy, Debug)]
+pub struct PlotOverlay<'a> {
+    pub signals: &'a RunSignals,
+    pub colour: Color32,
+}
+
+impl PlotsView<'_> {
+    /// The time window shown (s): ending at the newest sample, or centred on the cursor.
+    fn window(&self) -> (f64, f64) {
+        let latest = self.history.latest_t_s().unwrap_or(0.0);
+        let end = match self.cursor_s {
+            Some(c) => (c + 0.5 * self.window_s).min(latest),
+            None => latest,
+        };
+        let from = (end - self.window_s).max(0.0);
+        (from, from + self.window_s)
+    }
+}
+
+const CURSOR: Color32 = Color32::from_rgb(235, 235, 240);
 
 /// Colours of the desired and actual path, as in the 3D view.
 pub const DESIRED_PATH: Color32 = Color32::from_rgb(230, 200, 70);
@@ -54,6 +81,9 @@ struct Chart<'a> {
     colors: &'a [Color32],
     /// Symmetric limit drawn dashed (not in the legend).
     limit: Option<f64>,
+    /// The library runs' signals of this chart, and the runs.
+    group: Option<SignalGroup>,
+    overlays: &'a [PlotOverlay<'a>],
 }
 
 /// The time chart of `kind` (none for the x–z path, which is not over time).
@@ -71,6 +101,8 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
             names: &["e1", "e2", "e3", "e4"],
             colors: &MOTOR_COLORS,
             limit: None,
+            group: Some(SignalGroup::JointError),
+            overlays: view.overlays,
         },
         PlotKind::PlateError => Chart {
             id: "plot_plate_error",
@@ -82,6 +114,8 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
             names: &["x", "y", "z"],
             colors: &AXIS_COLORS,
             limit: None,
+            group: Some(SignalGroup::PlateError),
+            overlays: view.overlays,
         },
         PlotKind::Torque => Chart {
             id: "plot_torque",
@@ -93,6 +127,8 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
             names: &["τ1", "τ2", "τ3", "τ4"],
             colors: &MOTOR_COLORS,
             limit: Some(view.max_torque_nm),
+            group: Some(SignalGroup::Torque),
+            overlays: view.overlays,
         },
         PlotKind::Speed => Chart {
             id: "plot_speed",
@@ -104,6 +140,8 @@ fn time_chart<'a>(kind: PlotKind, view: &PlotsView<'a>) -> Option<Chart<'a>> {
             names: &["ω1", "ω2", "ω3", "ω4"],
             colors: &MOTOR_COLORS,
             limit: Some(view.rated_speed_rad_s),
+            group: Some(SignalGroup::Speed),
+            overlays: view.overlays,
         },
         PlotKind::PathXz => return None,
     })
@@ -117,9 +155,7 @@ pub fn plots_ui(
     view: PlotsView<'_>,
     extra: Option<impl FnOnce(&mut egui::Ui)>,
 ) -> (Vec<(PlotKind, egui::Rect)>, Option<u16>) {
-    let latest = view.history.latest_t_s().unwrap_or(0.0);
-    let from = (latest - view.window_s).max(0.0);
-    let to = from + view.window_s;
+    let (from, to) = view.window();
     let spacing = ui.spacing().item_spacing;
     let cells = view.shown.len() + usize::from(extra.is_some());
     let (columns, rows) = crate::layout::plot_grid(cells, ui.available_size());
@@ -162,11 +198,12 @@ pub fn plots_ui(
                     };
                     let rect = match time_chart(kind, &view) {
                         Some(chart) => {
-                            let lines = (view.follow, view.line_scale);
+                            let lines = (view.follow, view.line_scale, view.cursor_s);
                             time_chart_ui(ui, &chart, lines, from..=to, (size, one_line))
                         }
                         None => {
-                            let (rect, scale) = path_chart_ui(ui, &view, from, (size, one_line));
+                            let (rect, scale) =
+                                path_chart_ui(ui, &view, (from, to), (size, one_line));
                             picked_scale = picked_scale.or(scale);
                             rect
                         }
@@ -183,11 +220,12 @@ pub fn plots_ui(
 const ONE_LINE_BELOW: f32 = 150.0;
 
 /// Title, legend and chart of one time series plot over `window` (s); `follow` scrolls it
-/// with the run, `line_scale` thickens the lines. Returns the chart's rectangle.
+/// with the run, `line_scale` thickens the lines, `cursor` marks an instant. Returns the chart's
+/// rectangle.
 fn time_chart_ui(
     ui: &mut egui::Ui,
     chart: &Chart<'_>,
-    (follow, line_scale): (bool, f32),
+    (follow, line_scale, cursor): (bool, f32, Option<f64>),
     window: core::ops::RangeInclusive<f64>,
     (size, one_line): (egui::Vec2, bool),
 ) -> egui::Rect {
@@ -207,7 +245,14 @@ fn time_chart_ui(
         legend_ui(ui, chart, &mut hidden);
     }
     ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
-    chart_ui(ui, chart, &hidden, (from, to), (follow, line_scale), size)
+    chart_ui(
+        ui,
+        chart,
+        &hidden,
+        (from, to),
+        (follow, line_scale, cursor),
+        size,
+    )
 }
 
 /// The four motor torques of a whole run against the limit: a panel of Fig. 13.
@@ -230,9 +275,12 @@ pub fn torque_run_ui(
         names: &["τ1", "τ2", "τ3", "τ4"],
         colors: &MOTOR_COLORS,
         limit: Some(max_torque_nm),
+        group: None,
+        overlays: &[],
     };
     let end = history.latest_t_s().unwrap_or(1.0);
-    time_chart_ui(ui, &chart, (false, line_scale), 0.0..=end, (size, false));
+    let lines = (false, line_scale, None);
+    time_chart_ui(ui, &chart, lines, 0.0..=end, (size, false));
 }
 
 /// One line (truncated, full text on hover): a wrapped title would make the contents taller
@@ -246,7 +294,7 @@ fn title_ui(ui: &mut egui::Ui, title: &str) {
 fn path_chart_ui(
     ui: &mut egui::Ui,
     view: &PlotsView<'_>,
-    from: f64,
+    (from, to): (f64, f64),
     (size, one_line): (egui::Vec2, bool),
 ) -> (egui::Rect, Option<u16>) {
     let scale = view.path_error_scale;
@@ -282,7 +330,13 @@ fn path_chart_ui(
             .on_hover_text(Control::PathErrorScale.tooltip());
     });
     let max_points = (size.x * ui.ctx().pixels_per_point()).ceil().max(16.0) as usize * 2;
-    let (desired, actual) = view.history.path.since(from, f64::from(scale), max_points);
+    let (desired, actual) = view
+        .history
+        .path
+        .between(from, to, f64::from(scale), max_points);
+    let marker = view
+        .cursor_s
+        .and_then(|t| view.history.path.at(t, f64::from(scale)));
     let width = 1.5 * view.line_scale;
     let rect = Plot::new("plot_path_xz")
         .width(size.x)
@@ -306,10 +360,37 @@ fn path_chart_ui(
                     .color(ACTUAL_PATH)
                     .width(width),
             );
+            if let Some((d, a)) = marker {
+                for (p, colour) in [(d, DESIRED_PATH), (a, ACTUAL_PATH)] {
+                    plot_ui.points(
+                        egui_plot::Points::new("", vec![[p.x, p.y]])
+                            .color(colour)
+                            .radius(4.0 * view.line_scale),
+                    );
+                }
+            }
         })
         .response
         .rect;
     (rect, (picked != scale).then_some(picked))
+}
+
+/// The library runs overlaid on the plots, in their colours.
+pub fn overlay_legend_ui(ui: &mut egui::Ui, titles: &[(String, Color32)]) {
+    if titles.is_empty() {
+        return;
+    }
+    ui.label(egui::RichText::new("Overlaid:").small())
+        .on_hover_text(
+        "Runs from the Runs table, drawn over the time charts (their cycle repeated from t = 0)",
+    );
+    for (title, colour) in titles {
+        ui.label(
+            egui::RichText::new(format!("— {title}"))
+                .small()
+                .color(*colour),
+        );
+    }
 }
 
 /// The row above the plots: overlay, time window, which plots (or, presenting, the one plot),
@@ -456,7 +537,7 @@ fn chart_ui(
     c: &Chart<'_>,
     hidden: &[bool; 4],
     (from, to): (f64, f64),
-    (follow, width): (bool, f32),
+    (follow, width, cursor): (bool, f32, Option<f64>),
     size: egui::Vec2,
 ) -> egui::Rect {
     // While following, one column per physical pixel of the chart's width; paused, every point
@@ -495,6 +576,22 @@ fn chart_ui(
                     );
                 }
             }
+            if let Some(group) = c.group {
+                for overlay in c.overlays {
+                    for (index, _) in group.range().zip(hidden).filter(|(_, off)| !**off) {
+                        let points = overlay.signals.periodic(index, (from, to), 2 * columns);
+                        plot_ui.line(
+                            Line::new(
+                                "",
+                                PlotPoints::Owned(points.into_iter().map(Into::into).collect()),
+                            )
+                            .color(overlay.colour)
+                            .width(width)
+                            .allow_hover(false),
+                        );
+                    }
+                }
+            }
             for (((series, color), name), _) in c
                 .current
                 .iter()
@@ -507,6 +604,14 @@ fn chart_ui(
                     Line::new(*name, points(series))
                         .color(*color)
                         .width(1.5 * width),
+                );
+            }
+            if let Some(t) = cursor {
+                plot_ui.add(
+                    egui_plot::VLine::new("", t)
+                        .color(CURSOR)
+                        .width(width)
+                        .allow_hover(false),
                 );
             }
             if let Some(limit) = c.limit.filter(|l| l.is_finite()) {

@@ -1,25 +1,57 @@
-//! The "Runs" window: this session's runs side by side (settings and the metrics of each one's
-//! last complete cycle), to pin, delete, load back, or export.
+//! The "Runs" window: the kept runs side by side (settings and the metrics of each one's last
+//! complete cycle), to name, overlay on the plots, pin, delete, load back, or export.
 
 use crate::command::Command;
-use crate::run_library::RunLibrary;
+use crate::run_library::{RunEntry, RunLibrary};
 
-/// The window, while `open`.
-pub fn runs_ui(ctx: &egui::Context, library: &RunLibrary, open: &mut bool, out: &mut Vec<Command>) {
+/// Colours of the runs overlaid on the plots (by [`RunEntry::overlay`]): apart from the motor
+/// and axis colours of the live run.
+pub const OVERLAY_COLOURS: [egui::Color32; crate::run_library::MAX_OVERLAID] = [
+    egui::Color32::from_rgb(255, 120, 220),
+    egui::Color32::from_rgb(240, 240, 240),
+    egui::Color32::from_rgb(255, 160, 40),
+    egui::Color32::from_rgb(40, 220, 200),
+    egui::Color32::from_rgb(180, 130, 255),
+    egui::Color32::from_rgb(200, 240, 90),
+    egui::Color32::from_rgb(255, 90, 90),
+    egui::Color32::from_rgb(120, 170, 255),
+];
+
+/// The colour of overlay `index`.
+pub fn overlay_colour(index: u8) -> egui::Color32 {
+    OVERLAY_COLOURS[usize::from(index) % OVERLAY_COLOURS.len()]
+}
+
+/// The window, while `open`. Names are edited in place.
+pub fn runs_ui(
+    ctx: &egui::Context,
+    library: &mut RunLibrary,
+    open: &mut bool,
+    out: &mut Vec<Command>,
+) {
+    // As wide as the screen allows: the table has many columns.
+    let width = (ctx.content_rect().width() - 40.0).clamp(320.0, 1400.0);
     egui::Window::new("Runs")
         .open(open)
         .collapsible(false)
         .resizable(true)
-        .default_width(1040.0)
+        .default_width(width)
         .show(ctx, |ui| {
-            ui.horizontal(|ui| {
-                ui.label("One row per setting tried, with its last complete cycle. Best in each column in green.");
+            ui.horizontal_wrapped(|ui| {
+                ui.label("One row per setting tried, with its last complete cycle; kept across reloads. Best in each column in green.");
                 if ui
                     .button("Table CSV")
                     .on_hover_text("Download this table as CSV")
                     .clicked()
                 {
                     out.push(Command::ExportRuns);
+                }
+                if ui
+                    .button("Runs JSON")
+                    .on_hover_text("Download every run as JSON: settings, metrics and its cycle's signals")
+                    .clicked()
+                {
+                    out.push(Command::ExportRunsJson);
                 }
             });
             if library.len() == 0 {
@@ -32,17 +64,20 @@ pub fn runs_ui(ctx: &egui::Context, library: &RunLibrary, open: &mut bool, out: 
 
 const GREEN: egui::Color32 = egui::Color32::from_rgb(110, 210, 120);
 
-fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
-    let figures: Vec<[f64; 5]> = library.entries().map(|e| figures(&e.metrics)).collect();
-    let best: [f64; 5] =
+fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>) {
+    let figures: Vec<[f64; 6]> = library.entries().map(|e| figures(&e.metrics)).collect();
+    let best: [f64; 6] =
         core::array::from_fn(|k| figures.iter().map(|f| f[k]).fold(f64::INFINITY, f64::min));
+    let mut renamed = None;
+    let count = library.len();
     egui::Grid::new("runs_table")
         .striped(true)
-        .num_columns(14)
+        .num_columns(16)
         .show(ui, |ui| {
             ui.label("");
             for head in [
                 "run",
+                "name",
                 "controller",
                 "Kp (1/s)",
                 "Kd",
@@ -55,6 +90,7 @@ fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
                 "plate (mm)",
                 "peak τ (N·m)",
                 "saturated (%)",
+                "peak speed (rad/s)",
             ] {
                 let response = ui.strong(head);
                 if let Some(meaning) = crate::help::meaning(head) {
@@ -66,11 +102,28 @@ fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
                 let s = &e.settings;
                 // The actions first, so they stay in view however wide the table is.
                 actions_ui(ui, e, out);
-                ui.monospace(format!(
+                let id = egui::RichText::new(format!(
                     "#{}{}",
                     e.id,
                     if e.pinned { " (pinned)" } else { "" }
-                ));
+                ))
+                .monospace();
+                ui.label(match e.overlay {
+                    Some(c) => id.color(overlay_colour(c)),
+                    None => id,
+                });
+                let mut name = e.name.clone();
+                let edit = egui::TextEdit::singleline(&mut name)
+                    .hint_text("name it")
+                    .desired_width(110.0)
+                    .char_limit(crate::run_library::MAX_NAME_CHARS);
+                if ui
+                    .add_sized([110.0, ui.spacing().interact_size.y], edit)
+                    .on_hover_text("A name for this run, shown in the plots' legend")
+                    .changed()
+                {
+                    renamed = Some((e.id, name));
+                }
                 ui.label(s.controller.label());
                 ui.monospace(format!("{}", s.gains.kp_per_s));
                 ui.monospace(format!("{}", s.gains.kd));
@@ -80,7 +133,7 @@ fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
                 ui.monospace(format!("{:.2}", s.payload_kg));
                 for (k, value) in f.iter().enumerate() {
                     let text = egui::RichText::new(format!("{value:.2}")).monospace();
-                    let text = if *value <= best[k] && library.len() > 1 {
+                    let text = if *value <= best[k] && count > 1 {
                         text.color(GREEN)
                     } else {
                         text
@@ -90,11 +143,27 @@ fn table_ui(ui: &mut egui::Ui, library: &RunLibrary, out: &mut Vec<Command>) {
                 ui.end_row();
             }
         });
+    if let Some((id, name)) = renamed {
+        library.rename(id, &name);
+    }
 }
 
-/// Pin, Load and Delete for one run.
-fn actions_ui(ui: &mut egui::Ui, e: &crate::run_library::RunEntry, out: &mut Vec<Command>) {
+/// Overlay, Pin, Load and Delete for one run.
+fn actions_ui(ui: &mut egui::Ui, e: &RunEntry, out: &mut Vec<Command>) {
     ui.horizontal(|ui| {
+        let mut overlaid = e.overlay.is_some();
+        let hint = if e.signals.is_some() {
+            "Draw this run's cycle on every plot, in its own colour"
+        } else {
+            "This run kept no signals to draw"
+        };
+        let checkbox = ui.add_enabled(
+            e.signals.is_some(),
+            egui::Checkbox::new(&mut overlaid, "Overlay"),
+        );
+        if checkbox.on_hover_text(hint).changed() {
+            out.push(Command::ToggleOverlay(e.id));
+        }
         let pin = if e.pinned { "Unpin" } else { "Pin" };
         if ui
             .small_button(pin)
@@ -110,15 +179,19 @@ fn actions_ui(ui: &mut egui::Ui, e: &crate::run_library::RunEntry, out: &mut Vec
         {
             out.push(Command::LoadRun(e.id));
         }
-        if ui.small_button("Delete").clicked() {
+        if ui
+            .small_button("×")
+            .on_hover_text("Delete this run from the table")
+            .clicked()
+        {
             out.push(Command::DeleteRun(e.id));
         }
     });
 }
 
 /// max |e| (mrad), worst RMS e (mrad), max plate error (mm), peak torque (N·m), time saturated
-/// (%): lower is better for each.
-fn figures(m: &h4_core::Metrics) -> [f64; 5] {
+/// (%), peak speed (rad/s): lower is better for each.
+fn figures(m: &h4_core::Metrics) -> [f64; 6] {
     let finite = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
     [
         finite(m.worst_joint_error_rad() * 1e3),
@@ -126,5 +199,6 @@ fn figures(m: &h4_core::Metrics) -> [f64; 5] {
         finite(m.worst_plate_error_m() * 1e3),
         finite(m.worst_torque_nm()),
         finite(m.saturated_fraction * 100.0),
+        finite(m.peak_speed_rad_s),
     ]
 }

@@ -458,6 +458,13 @@ class Session {
     await this.page.mouse.click(x, y);
   }
 
+  /** Clicks widget `name` at the share `fx` of its width (0 left, 1 right), mid-height. */
+  async clickAlong(name, state, fx) {
+    const rect = this.widgetRect(name, state);
+    const box = await this.canvasBox();
+    await this.page.mouse.click(box.x + rect[0] + rect[2] * fx, box.y + rect[1] + rect[3] / 2);
+  }
+
   /** Drags widget `name` by (dx, dy) CSS px; returns the page coordinates of start and end. */
   async drag(name, dx, dy, { state, steps = 8 } = {}) {
     const { x, y } = await this.widgetCentre(name, state);
@@ -828,6 +835,56 @@ async function main() {
           `points ${paused.plot_points} → ${later.plot_points}`);
       s.assertNoErrors();
       return `paused at t = ${paused.sim_time_s.toFixed(3)} s, still ${later.sim_time_s.toFixed(3)} s 1.5 s later`;
+    });
+
+    await step('scrubbing the timeline moves the robot to the recorded instant; the ghost draws', async () => {
+      requires({ Pause: ok.pause });
+      const paused = await s.nextUi();
+      s.checkState(paused);
+      assert(paused.replay_t_s === undefined, 'replaying before the timeline was touched');
+      const at = async (fx, label) => {
+        const from = s.uiStates.length;
+        await s.clickAlong('timeline', paused, fx);
+        const st = await s.waitForUi((u) => u.replay_t_s !== undefined && (label !== 'late' || u.replay_t_s > early.replay_t_s + 0.1),
+          { from, what: `replay_t_s after clicking the timeline at ${fx * 100}%` });
+        s.checkState(st);
+        return st;
+      };
+      const early = await at(0.15, 'early');
+      const late = await at(0.85, 'late');
+      assert(late.sim_time_s === paused.sim_time_s, `the live run moved while scrubbing (${paused.sim_time_s} → ${late.sim_time_s} s)`);
+      const moved = dist(early.plate, late.plate);
+      assert(moved > 0.02, `the plate moved only ${mm(moved)} between t = ${early.replay_t_s} and ${late.replay_t_s} s`);
+      const thetaMoved = Math.max(...early.theta.map((v, i) => Math.abs(v - late.theta[i])));
+      assert(thetaMoved > 0.01, `the arms turned only ${thetaMoved} rad between the two instants`);
+      // The ghost of the desired robot and the magnified error change the 3D view.
+      const before = await s.rectShot(late.widgets.view3d);
+      const from = s.uiStates.length;
+      await s.click('ghost_toggle', late);
+      const ghosted = await s.waitForUi((u) => u.desired_ghost, { from, what: 'desired_ghost after its checkbox' });
+      await sleep(500);
+      const changed = changedShare(before, await s.rectShot(ghosted.widgets.view3d, '03-replay-ghost.png'));
+      assert(changed > 0.001, `the 3D view looks the same with the ghost (${(changed * 100).toFixed(2)}% changed)`);
+      await s.click('ghost_toggle', ghosted);
+      s.assertNoErrors();
+      return `t = ${early.replay_t_s.toFixed(3)} s → ${late.replay_t_s.toFixed(3)} s: plate moved ${mm(moved)}, ` +
+        `arms ${thetaMoved.toFixed(3)} rad; ghost changed ${(changed * 100).toFixed(2)}% of the 3D view`;
+    });
+
+    await step('the runs table survives a reload of the page', async () => {
+      requires({ Pause: ok.pause });
+      const before = await s.nextUi();
+      assert(before.runs >= 1, `no run in the table after a complete cycle (runs = ${before.runs})`);
+      // The app stores a change within about 2 s (eframe's own save waits up to 30 s).
+      await sleep(3000);
+      const from = s.uiStates.length;
+      await s.page.reload();
+      const after = await s.waitForUi((u, i) => i >= from && u.frame <= 3, { from, what: 'the first H4_UI lines after the reload' });
+      s.checkState(after);
+      assert(after.sim_time_s === 0, `the reloaded page did not start afresh (t = ${after.sim_time_s} s)`);
+      assert(after.runs === before.runs, `the table had ${before.runs} runs before the reload and ${after.runs} after`);
+      s.assertNoErrors();
+      return `${before.runs} run(s) before and after the reload`;
     });
 
     ok.reset = await step('Reset goes back to t = 0 at the cycle start', async () => {

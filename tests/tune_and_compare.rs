@@ -1,0 +1,120 @@
+//! Tuning and comparing runs: the recording replayed on the timeline.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod support;
+
+use egui_kittest::kittest::Queryable as _;
+use h4_core::{run_cycle, AdeptCycle, Params, SimConfig};
+use h4_sim::{H4App, Settings};
+
+/// Motor angles of the paper's default run at `t_s`, computed by the core on its own.
+fn core_theta_at(t_s: f64) -> glam::DVec4 {
+    let mut theta = None;
+    let cycle = AdeptCycle::new(0.84).unwrap();
+    run_cycle(Params::default(), SimConfig::default(), cycle, |r| {
+        if (r.t_s - t_s).abs() < 0.5e-3 {
+            theta = Some(r.theta);
+        }
+    })
+    .unwrap();
+    theta.expect("a record at that instant")
+}
+
+#[test]
+fn replay_draws_the_recorded_robot_and_live_brings_the_run_back() {
+    let settings = Settings {
+        playback_speed: 1.0,
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(1);
+    h.get_by_label_contains("Timeline: play to record");
+    h.get_by_label("Play").click();
+    // Less than one cycle (each frame is 0.25 s of wall time here).
+    while h.state().sim_time_s() < 0.6 {
+        h.run_steps(1);
+    }
+    h.get_by_label("Pause").click();
+    h.run_steps(1);
+    let live = h.state().drawn_theta().unwrap();
+    let live_t = h.state().sim_time_s();
+
+    // Replay from the start of the charts' window (2 s: the run's start), at ×0.1.
+    h.get_by_label("Replay").click();
+    h.run_steps(4);
+    let t = h.state().replay_t_s().expect("replaying");
+    assert!(
+        t > 0.05 && t < 0.2,
+        "the cursor plays at ×0.1 from the start: {t}"
+    );
+    h.get_by_label("Pause replay").click();
+    h.run_steps(3);
+    let paused_t = h.state().replay_t_s().unwrap();
+    h.run_steps(5);
+    assert_eq!(h.state().replay_t_s(), Some(paused_t), "paused stays put");
+    // The robot drawn is the run's state at the cursor (recorded every 1 ms), which the core
+    // computes on its own; not the live state.
+    let drawn = h.state().drawn_theta().unwrap();
+    let expected = core_theta_at((paused_t * 1e3).round() * 1e-3);
+    assert!(
+        (drawn - expected).abs().max_element() < 1e-9,
+        "{drawn} vs {expected}"
+    );
+    assert!((drawn - live).abs().max_element() > 1e-3);
+    assert_eq!(h.state().sim_time_s(), live_t, "the live run waits");
+
+    h.get_by_label("Live").click();
+    h.run_steps(2);
+    assert_eq!(h.state().replay_t_s(), None);
+    assert_eq!(h.state().drawn_theta(), Some(live));
+    // Play goes on from where the live run was.
+    h.get_by_label("Play").click();
+    h.run_steps(5);
+    assert!(h.state().sim_time_s() > live_t);
+}
+
+/// A run named and overlaid is still there, named and overlaid, after the app is saved and
+/// started again from its storage (a page reload).
+#[test]
+fn the_runs_library_survives_a_reload() {
+    let settings = Settings {
+        playback_speed: 1.0,
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.get_by_label("Play").click();
+    // One complete 0.84 s cycle (frames are 0.25 s of wall time here).
+    while h.state().sim_time_s() < 0.9 {
+        h.run_steps(1);
+    }
+    h.get_by_label("Pause").click();
+    h.run_steps(2);
+    assert_eq!(h.state().run_titles(), ["#1"]);
+    h.get_by_label("Runs…").click();
+    h.run_steps(6);
+    h.get_by_label("Overlay").click_accesskit();
+    h.run_steps(2);
+    h.get_by_role(egui::accesskit::Role::TextInput).focus();
+    h.run_steps(2);
+    h.get_by_role(egui::accesskit::Role::TextInput)
+        .type_text("paper gains");
+    h.run_steps(2);
+    assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
+    // The overlay's legend names it above the plots.
+    h.get_by_label("— #1 paper gains");
+
+    let mut storage = h4_sim::MemoryStorage::default();
+    eframe::App::save(h.state_mut(), &mut storage);
+    let reloaded = H4App::from_storage(Some(&storage), None);
+    let mut h = support::harness(reloaded);
+    h.run_steps(2);
+    assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
+    h.get_by_label("— #1 paper gains");
+    // The same setting played again updates its row, which keeps its name.
+    h.get_by_label("Play").click();
+    while h.state().sim_time_s() < 0.9 {
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
+}
