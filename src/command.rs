@@ -63,4 +63,12 @@ pub enum Command {
     ToggleReplay,
     /// Back from the recording to the live run.
     LeaveReplay,
+    /// Open or close the gain map window.
+    ToggleGainMap,
+    /// Compute a gain map of the spec set in its window (the current scenario).
+    StartGainMap,
+    /// Stop computing the gain map (the cells done stay).
+    CancelGainMap,
+    /// Set these gains (a gain map's cell) and run the Adept cycle with them from its start.
+    LoadGains(h4_core::Gains),
 }

@@ -59,6 +59,8 @@ pub struct UiState {
     pub desired_ghost: bool,
     /// Runs in the runs table.
     pub runs: usize,
+    /// The gain map's cells done and in all, and its wall time to completion (s), if any.
+    pub gain_map: Option<(usize, usize, Option<f64>)>,
     pub widgets: WidgetRects,
 }
 
@@ -154,6 +156,13 @@ impl Reporter {
         // Absent until a frame has been timed (a null would read as a broken value).
         if let (Some(ms), Some(map)) = (state.frame_cpu_ms, json.as_object_mut()) {
             map.insert("frame_cpu_ms".to_owned(), serde_json::json!(ms));
+        }
+        if let (Some((done, total, wall_s)), Some(map)) = (state.gain_map, json.as_object_mut()) {
+            let mut gm = serde_json::json!({ "done": done, "total": total });
+            if let (Some(s), Some(o)) = (wall_s, gm.as_object_mut()) {
+                o.insert("wall_s".to_owned(), serde_json::json!(s));
+            }
+            map.insert("gain_map".to_owned(), gm);
         }
         // Absent while the live run is shown.
         if let (Some(t), Some(map)) = (state.replay_t_s, json.as_object_mut()) {

@@ -108,12 +108,14 @@ pub enum Control {
     ReplaySpeed,
     /// The desired robot as a ghost, the actual one with its error magnified.
     DesiredGhost,
+    /// The gain map window.
+    GainMap,
 }
 
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 58] = [
+    pub const ALL: [Self; 59] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -172,6 +174,7 @@ impl Control {
         Self::Timeline,
         Self::ReplaySpeed,
         Self::DesiredGhost,
+        Self::GainMap,
     ];
 
     /// A short name, as on screen where the control has one ("Kp", "Cycle time").
@@ -236,6 +239,7 @@ impl Control {
             Self::Timeline => "Timeline",
             Self::ReplaySpeed => "Replay speed",
             Self::DesiredGhost => "Desired ghost",
+            Self::GainMap => "Gain map",
         }
     }
 
@@ -326,6 +330,7 @@ impl Control {
             Self::Replay => "Play the recorded run back from the timeline's cursor, at the replay speed; Play goes back to the live run.",
             Self::Timeline => "The recorded instant shown (s): drag to move the 3D robot to what it did then; every chart marks it.",
             Self::ReplaySpeed => "Simulated seconds per real second when the recording plays back (no unit), 0.01 to 1.",
+            Self::GainMap => "Run the Adept cycle over a grid of two gains (Kp × Kd, or any two of Kp, Kd, Kv, ΔT) and map max motor error and peak torque; unstable cells are marked, a click runs a cell's gains.",
             Self::DesiredGhost => "Draw where the robot should be (θd, Xd) as a ghost, and the real robot with its error magnified by the error scale, so a lag of a few mrad shows.",
         }
     }
@@ -340,6 +345,7 @@ pub const UI_ONLY: &[Control] = &[
     Control::Timeline,
     Control::ReplaySpeed,
     Control::DesiredGhost,
+    Control::GainMap,
     Control::Play,
     Control::Pause,
     Control::Step,
@@ -744,7 +750,7 @@ mod tests {
     /// The numbers the tooltips state, against the constants the UI uses.
     #[test]
     fn tooltip_numbers_match_the_app() {
-        use crate::replay::REPLAY_SPEEDS;
+        use crate::settings::REPLAY_SPEEDS;
         use crate::settings::{
             CSV_INTERVAL_RANGE_MS, CYCLE_TIME_RANGE_S, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE,
             ROTATION_RANGE_DEG, TARGET_BOUNDS,

@@ -10,6 +10,7 @@ mod e2e;
 mod error;
 mod export;
 mod frame_clock;
+mod gain_map;
 mod help;
 mod history;
 mod layout;

@@ -6,9 +6,6 @@
 use glam::DVec4;
 use h4_core::{PlatePose, Robot, StepRecord, WorkingMode};
 
-/// Playback speeds of the recording (simulated s per wall s).
-pub const REPLAY_SPEEDS: [f64; 6] = [0.01, 0.05, 0.1, 0.25, 0.5, 1.0];
-
 /// The cursor into the recording, while the user looks back at it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Replay {

@@ -28,6 +28,8 @@ pub const TRAPEZOIDAL_ACCEL_FRACTION: f64 = 1.0 / 3.0;
 
 /// How much the x–z path plot magnifies the tracking error (actual = desired − k·error).
 pub const PATH_ERROR_SCALES: [u16; 4] = [1, 10, 100, 1000];
+/// Playback speeds of the recording (simulated s per wall s).
+pub const REPLAY_SPEEDS: [f64; 6] = [0.01, 0.05, 0.1, 0.25, 0.5, 1.0];
 
 /// Where the target may be put (base frame Σb, m and rad), by typing, dragging, a link or a
 /// stored setting alike. Wider than the workspace, so the robot can be asked for a pose it
@@ -169,7 +171,7 @@ pub struct Settings {
     /// Draw a ghost of the desired robot (θd, Xd) and the actual one with its error magnified.
     pub desired_ghost: bool,
     /// Playback speed of the recording (simulated s per wall s), one of
-    /// [`crate::replay::REPLAY_SPEEDS`].
+    /// [`REPLAY_SPEEDS`].
     pub replay_speed: f64,
 }
 
@@ -361,7 +363,7 @@ impl Settings {
         if !PATH_ERROR_SCALES.contains(&self.path_error_scale) {
             self.path_error_scale = d.path_error_scale;
         }
-        if !crate::replay::REPLAY_SPEEDS.contains(&self.replay_speed) {
+        if !REPLAY_SPEEDS.contains(&self.replay_speed) {
             self.replay_speed = d.replay_speed;
         }
         self

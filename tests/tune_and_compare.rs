@@ -118,3 +118,46 @@ fn the_runs_library_survives_a_reload() {
     h.run_steps(1);
     assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
 }
+
+/// The gain map computes in the frame's background, marks the unstable corner, and a click on
+/// a cell runs its gains.
+#[test]
+fn the_gain_map_computes_marks_unstable_cells_and_a_click_loads_gains() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(1);
+    h.get_by_label("Gain map…").click();
+    h.run_steps(4);
+    h.get_by_label("Start").click();
+    h.run_steps(2);
+    let mut frames = 0;
+    while h
+        .state()
+        .gain_map_progress()
+        .is_some_and(|(done, all)| done < all)
+    {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 5_000, "{:?}", h.state().gain_map_progress());
+    }
+    assert!(frames > 1, "computed over several frames, not in one");
+    assert_eq!(h.state().gain_map_progress(), Some((100, 100)));
+    // The default map (Kp 10–400 1/s × Kd 0–10) crosses the stability boundary: high Kd
+    // with the 1 ms sample diverges (as `h4 sweep` finds over the same grid).
+    let unstable = h.query_all_by_label_contains(": unstable:").count();
+    let computed = h.query_all_by_label_contains(": max |e| (mrad)").count();
+    assert!(
+        unstable > 0 && computed > 0,
+        "{unstable} unstable, {computed} computed"
+    );
+    // Kd = 0 with Kp = 10 (bottom left) runs.
+    let corner = "Kp (1/s) 10, Kd 0: max |e| (mrad)";
+    h.get_by_label_contains(corner).click_accesskit();
+    h.run_steps(3);
+    let gains = h.state().settings().gains;
+    assert!(
+        (gains.kp_per_s - 10.0).abs() < 1e-9 && gains.kd == 0.0,
+        "{gains:?}"
+    );
+    assert!(h.state().is_playing(), "the loaded gains run");
+    h.get_by_label_contains("Gains from the map: Kp = 10 1/s, Kd = 0,");
+}

@@ -70,6 +70,11 @@ pub struct H4App {
     replay: Option<crate::replay::Replay>,
     /// When settings and runs were last written to the browser's storage.
     saved: crate::autosave::SaveTracker,
+    /// The gain map computed or being computed, the spec of the next one, and whether its
+    /// window is open.
+    gain_map: Option<crate::gain_map::GainMap>,
+    map_spec: crate::gain_map::MapSpec,
+    gain_map_open: bool,
 }
 
 /// How long a control the help points at stays outlined (s).
@@ -77,6 +82,11 @@ const HIGHLIGHT_S: f64 = 4.0;
 /// Text size step of Ctrl + / Ctrl − and the top bar's buttons.
 const TEXT_ZOOM_STEP: f32 = 1.1;
 
+/// Time a frame may spend on the gain map (the frame's own work comes on top): this share of
+/// the time between frames, within these bounds (s). Where frames are slow to draw (a software
+/// rasteriser: 8 a second), a fixed 8 ms would leave the CPU idle most of the time.
+const GAIN_MAP_SHARE: f64 = 0.4;
+const GAIN_MAP_BUDGET_S: core::ops::RangeInclusive<f64> = 0.008..=0.05;
 /// Time a frame may spend on the workspace slice.
 const WORKSPACE_BUDGET: web_time::Duration = web_time::Duration::from_micros(1500);
 /// Drawn size of the ellipsoids: metres per (m/s per rad/s) and per (N per N·m).
@@ -160,6 +170,9 @@ impl H4App {
             assembly_pick: 0,
             replay: None,
             saved: crate::autosave::SaveTracker::default(),
+            gain_map: None,
+            map_spec: crate::gain_map::MapSpec::default(),
+            gain_map_open: false,
         };
         if app.robot.is_none() {
             app.notices
@@ -282,6 +295,16 @@ impl H4App {
         self.advance_replay(ctx, dt);
         self.record_run();
         if self.runner.playing {
+            ctx.request_repaint();
+        }
+        if let Some(map) = self.gain_map.as_mut().filter(|m| !m.is_complete()) {
+            let (lo, hi) = (*GAIN_MAP_BUDGET_S.start(), *GAIN_MAP_BUDGET_S.end());
+            let budget = if dt.is_finite() {
+                (GAIN_MAP_SHARE * dt).clamp(lo, hi)
+            } else {
+                lo
+            };
+            map.advance(web_time::Duration::from_secs_f64(budget));
             ctx.request_repaint();
         }
         self.update_assembly_modes();
@@ -543,6 +566,16 @@ impl H4App {
                 };
             }
             Command::LeaveReplay => self.replay = None,
+            Command::ToggleGainMap => self.gain_map_open = !self.gain_map_open,
+            Command::StartGainMap => {
+                self.gain_map = Some(crate::gain_map::GainMap::new(self.map_spec, &self.settings));
+            }
+            Command::CancelGainMap => {
+                if let Some(map) = self.gain_map.as_mut() {
+                    map.cancel();
+                }
+            }
+            Command::LoadGains(gains) => self.load_gains(gains, ctx),
             Command::ToggleFig13 => {
                 self.fig13 = match self.fig13 {
                     Some(_) => None,
@@ -609,6 +642,34 @@ impl H4App {
             ctx,
             format!("Run #{id} loaded: its gains and scenario, from the start."),
         );
+    }
+
+    /// Sets a gain map cell's gains and runs the Adept cycle with them from its start.
+    fn load_gains(&mut self, gains: h4_core::Gains, ctx: &egui::Context) {
+        if gains.validate().is_err() {
+            return;
+        }
+        self.settings.gains = gains;
+        self.settings.mode = Mode::Adept;
+        self.restart_from_settings();
+        self.runner.playing = self.runner.sim().is_some();
+        self.tell(
+            ctx,
+            format!(
+                "Gains from the map: Kp = {} 1/s, Kd = {}, Kv = {} N·m·s/rad, ΔT = {} ms; the cycle runs from its start.",
+                ui::short_number(gains.kp_per_s),
+                ui::short_number(gains.kd),
+                ui::short_number(gains.kv_nm_per_rad_s),
+                ui::short_number(gains.sample_period_s * 1e3)
+            ),
+        );
+    }
+
+    /// Cells of the gain map computed, of all (none when there is no map).
+    pub fn gain_map_progress(&self) -> Option<(usize, usize)> {
+        self.gain_map
+            .as_ref()
+            .map(crate::gain_map::GainMap::progress)
     }
 
     /// A notice about a setting the app changed; it fades by itself.

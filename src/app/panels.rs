@@ -77,6 +77,14 @@ impl H4App {
     fn windows_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
         ui::help_window_ui(ctx, &mut self.help, out);
         ui::runs_ui(ctx, &mut self.runs, &mut self.runs_open, out);
+        if self.gain_map_open {
+            let mut view = ui::GainMapView {
+                map: self.gain_map.as_ref(),
+                spec: &mut self.map_spec,
+                current: self.settings.gains,
+            };
+            ui::gain_map_ui(ctx, &mut view, &mut self.gain_map_open, out);
+        }
         if let Some(fig13) = self.fig13.as_mut() {
             fig13.advance();
             let mut open = true;
@@ -114,6 +122,10 @@ impl H4App {
                 replay_t_s: self.replay_t_s(),
                 desired_ghost: self.ghost().is_some(),
                 runs: self.runs.len(),
+                gain_map: self.gain_map.as_ref().map(|m| {
+                    let (done, total) = m.progress();
+                    (done, total, m.elapsed_s)
+                }),
                 widgets,
             },
         );
@@ -466,13 +478,16 @@ impl H4App {
                 let settings = &mut self.settings;
                 let runs = ui
                     .horizontal_wrapped(|ui| {
-                        let runs = ui::plot_options_ui(ui, settings);
+                        let clicks = ui::plot_options_ui(ui, settings);
                         ui::overlay_legend_ui(ui, &titles);
-                        runs
+                        clicks
                     })
                     .inner;
-                if runs {
+                if runs.runs {
                     self.commands.push(Command::ToggleRuns);
+                }
+                if runs.gain_map {
+                    self.commands.push(Command::ToggleGainMap);
                 }
                 let timeline = egui::Panel::bottom("timeline")
                     .frame(egui::Frame::NONE)

@@ -2,6 +2,7 @@
 
 mod controls;
 mod fig13;
+mod gain_map;
 mod help_window;
 mod kinematics_panel;
 mod learn;
@@ -17,6 +18,7 @@ pub use controls::{
     ControlsView, PlaybackRects,
 };
 pub use fig13::fig13_ui;
+pub use gain_map::{gain_map_ui, short as short_number, GainMapView};
 pub use help_window::{help_window_ui, HelpState};
 pub use kinematics_panel::{kinematics_ui, KinematicsRects, KinematicsView, MapTexture};
 pub use learn::learn_ui;

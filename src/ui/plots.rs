@@ -393,11 +393,17 @@ pub fn overlay_legend_ui(ui: &mut egui::Ui, titles: &[(String, Color32)]) {
     }
 }
 
+/// Which of the plots row's windows were asked for.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OptionsClicks {
+    pub runs: bool,
+    pub gain_map: bool,
+}
+
 /// The row above the plots: overlay, time window, which plots (or, presenting, the one plot),
-/// and the x–z plot's error magnification.
-/// Returns whether "Runs…" was clicked.
-pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) -> bool {
-    let mut runs_clicked = false;
+/// the runs table and the gain map.
+pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) -> OptionsClicks {
+    let mut clicks = OptionsClicks::default();
     ui.checkbox(&mut s.overlay_previous, "Overlay previous run")
         .on_hover_text(Control::OverlayPrevious.tooltip());
     ui.add(
@@ -422,7 +428,14 @@ pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) -> bool {
             .on_hover_text(Control::Runs.tooltip())
             .clicked()
         {
-            runs_clicked = true;
+            clicks.runs = true;
+        }
+        if ui
+            .button("Gain map…")
+            .on_hover_text(Control::GainMap.tooltip())
+            .clicked()
+        {
+            clicks.gain_map = true;
         }
         ui.menu_button("Plots…", |ui| {
             for kind in PlotKind::ALL {
@@ -432,7 +445,7 @@ pub fn plot_options_ui(ui: &mut egui::Ui, s: &mut Settings) -> bool {
         .response
         .on_hover_text(Control::PlotSelection.tooltip());
     }
-    runs_clicked
+    clicks
 }
 
 /// A motion law's normalised profile over one segment, τ ∈ [0, 1]: position s, velocity

@@ -3,8 +3,8 @@
 
 use crate::command::Command;
 use crate::help::Control;
-use crate::replay::{Replay, REPLAY_SPEEDS};
-use crate::settings::{Settings, PATH_ERROR_SCALES};
+use crate::replay::Replay;
+use crate::settings::{Settings, PATH_ERROR_SCALES, REPLAY_SPEEDS};
 
 /// What the timeline shows.
 #[derive(Clone, Copy, Debug)]

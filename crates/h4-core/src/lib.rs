@@ -72,6 +72,7 @@ pub use simulation::run_cycle;
 pub use simulation::run_cycle_outcome;
 pub use simulation::run_cycle_recorded;
 pub use simulation::CycleOutcome;
+pub use simulation::CycleRun;
 pub use simulation::HaltReason;
 pub use simulation::Integrator;
 pub use simulation::Metrics;

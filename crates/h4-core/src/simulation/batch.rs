@@ -1,4 +1,4 @@
-//! A batch run of one Adept cycle, as in the paper's figures.
+//! A batch run of one Adept cycle, as in the paper's figures, at once or a slice at a time.
 
 use super::{Metrics, SimConfig, SimError, Simulation, StepRecord};
 use crate::params::Params;
@@ -50,33 +50,79 @@ pub fn run_cycle_outcome(
     cycle: AdeptCycle,
     mut on_record: impl FnMut(&StepRecord),
 ) -> Result<CycleOutcome, SimError> {
-    cycle.validate()?;
-    let mut sim = Simulation::new(params, config, PlateTrajectory::Adept(cycle))?;
-    let rated = sim.params().limits.rated_speed_rad_s;
-    let dt = sim.plant_dt_s();
-    // Both validated: Tc ≤ AdeptCycle::MAX_CYCLE_TIME_S, dt in SimConfig::PLANT_STEP_RANGE_S.
-    let steps = (cycle.cycle_time_s() / dt).round() as usize;
-    on_record(sim.last_record());
-    let mut metrics = Metrics::default();
-    for _ in 0..steps {
-        match sim.step() {
-            Ok(r) => {
-                metrics.add(r, dt, rated);
-                on_record(r);
-            }
-            // Every error of a running simulation is its halt (`Simulation::step`).
-            Err(halt) => {
-                return Ok(CycleOutcome {
-                    metrics,
-                    halt: Some(halt),
-                })
-            }
+    let mut run = CycleRun::new(params, config, cycle)?;
+    on_record(run.simulation().last_record());
+    loop {
+        if let Some(outcome) = run.advance(usize::MAX, &mut on_record) {
+            return Ok(outcome);
         }
     }
-    Ok(CycleOutcome {
-        metrics,
-        halt: None,
-    })
+}
+
+/// One Adept cycle run a slice at a time (a gain map in the app's frame, say): the same steps,
+/// records and outcome as [`run_cycle_outcome`].
+#[derive(Debug)]
+pub struct CycleRun {
+    sim: Simulation,
+    metrics: Metrics,
+    steps_left: usize,
+    rated_speed_rad_s: f64,
+}
+
+impl CycleRun {
+    /// A run from rest at the cycle's first point; refused as [`run_cycle_outcome`] refuses.
+    pub fn new(params: Params, config: SimConfig, cycle: AdeptCycle) -> Result<Self, SimError> {
+        cycle.validate()?;
+        let sim = Simulation::new(params, config, PlateTrajectory::Adept(cycle))?;
+        // Both validated: Tc ≤ AdeptCycle::MAX_CYCLE_TIME_S, dt in SimConfig::PLANT_STEP_RANGE_S.
+        let steps_left = (cycle.cycle_time_s() / sim.plant_dt_s()).round() as usize;
+        Ok(Self {
+            rated_speed_rad_s: sim.params().limits.rated_speed_rad_s,
+            sim,
+            metrics: Metrics::default(),
+            steps_left,
+        })
+    }
+
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// Plant steps still to run.
+    pub fn steps_left(&self) -> usize {
+        self.steps_left
+    }
+
+    /// Runs up to `max_steps` more plant steps, handing each record to `on_record`; the outcome
+    /// once the cycle has ended or halted (then every later call returns it again).
+    pub fn advance(
+        &mut self,
+        max_steps: usize,
+        mut on_record: impl FnMut(&StepRecord),
+    ) -> Option<CycleOutcome> {
+        let dt = self.sim.plant_dt_s();
+        for _ in 0..max_steps.min(self.steps_left) {
+            match self.sim.step() {
+                Ok(r) => {
+                    self.metrics.add(r, dt, self.rated_speed_rad_s);
+                    self.steps_left -= 1;
+                    on_record(r);
+                }
+                // Every error of a running simulation is its halt (`Simulation::step`).
+                Err(halt) => {
+                    self.steps_left = 0;
+                    return Some(CycleOutcome {
+                        metrics: self.metrics,
+                        halt: Some(halt),
+                    });
+                }
+            }
+        }
+        (self.steps_left == 0).then(|| CycleOutcome {
+            metrics: self.metrics,
+            halt: self.sim.halted().cloned(),
+        })
+    }
 }
 
 /// [`run_cycle`] keeping every `record_every`-th step (1 keeps all) in memory, plus the

@@ -9,7 +9,9 @@ mod metrics;
 mod record;
 mod simulator;
 
-pub use batch::{run_cycle, run_cycle_outcome, run_cycle_recorded, CycleOutcome, RunReport};
+pub use batch::{
+    run_cycle, run_cycle_outcome, run_cycle_recorded, CycleOutcome, CycleRun, RunReport,
+};
 pub use config::{PlantStep, SimConfig};
 pub use error::{HaltReason, SimError};
 pub use integrator::{integrate_step, Integrator, PlantState, StepFailure};
