@@ -71,4 +71,8 @@ pub enum Command {
     CancelGainMap,
     /// Set these gains (a gain map's cell) and run the Adept cycle with them from its start.
     LoadGains(h4_core::Gains),
+    /// Search the shortest cycle within the torque limit and the rated speed.
+    FindShortestCycle,
+    /// Set the cycle time (s) and restart the Adept cycle.
+    SetCycleTime(f64),
 }

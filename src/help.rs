@@ -110,12 +110,14 @@ pub enum Control {
     DesiredGhost,
     /// The gain map window.
     GainMap,
+    /// "Shortest Tc": the shortest cycle within the drive's limits.
+    ShortestCycle,
 }
 
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 59] = [
+    pub const ALL: [Self; 60] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -175,6 +177,7 @@ impl Control {
         Self::ReplaySpeed,
         Self::DesiredGhost,
         Self::GainMap,
+        Self::ShortestCycle,
     ];
 
     /// A short name, as on screen where the control has one ("Kp", "Cycle time").
@@ -240,6 +243,7 @@ impl Control {
             Self::ReplaySpeed => "Replay speed",
             Self::DesiredGhost => "Desired ghost",
             Self::GainMap => "Gain map",
+            Self::ShortestCycle => "Shortest Tc",
         }
     }
 
@@ -330,6 +334,7 @@ impl Control {
             Self::Replay => "Play the recorded run back from the timeline's cursor, at the replay speed; Play goes back to the live run.",
             Self::Timeline => "The recorded instant shown (s): drag to move the 3D robot to what it did then; every chart marks it.",
             Self::ReplaySpeed => "Simulated seconds per real second when the recording plays back (no unit), 0.01 to 1.",
+            Self::ShortestCycle => "Find the shortest cycle within the motors' 14 N·m and rated speed, for these gains, law and payload, saturation off (bisection to 1 ms).",
             Self::GainMap => "Run the Adept cycle over a grid of two gains (Kp × Kd, or any two of Kp, Kd, Kv, ΔT) and map max motor error and peak torque; unstable cells are marked, a click runs a cell's gains.",
             Self::DesiredGhost => "Draw where the robot should be (θd, Xd) as a ghost, and the real robot with its error magnified by the error scale, so a lag of a few mrad shows.",
         }
@@ -346,6 +351,7 @@ pub const UI_ONLY: &[Control] = &[
     Control::ReplaySpeed,
     Control::DesiredGhost,
     Control::GainMap,
+    Control::ShortestCycle,
     Control::Play,
     Control::Pause,
     Control::Step,

@@ -17,6 +17,7 @@ mod layout;
 mod lessons;
 mod link;
 mod memory_storage;
+mod min_cycle_job;
 mod paper_torques;
 mod presets;
 mod replay;

@@ -161,3 +161,26 @@ fn the_gain_map_computes_marks_unstable_cells_and_a_click_loads_gains() {
     assert!(h.state().is_playing(), "the loaded gains run");
     h.get_by_label_contains("Gains from the map: Kp = 10 1/s, Kd = 0,");
 }
+
+/// "Shortest Tc" searches in the frame's background and says which limit binds; "Set Tc" uses
+/// the answer. (The CLI's test checks the answer against the limits through the core.)
+#[test]
+fn the_shortest_cycle_is_found_in_the_background_and_can_be_set() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(1);
+    h.get_by_label("Shortest Tc").click();
+    h.run_steps(2);
+    let mut frames = 0;
+    while h.state().shortest_cycle_s().is_none() {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 5_000, "no answer");
+    }
+    assert!(frames > 1, "searched over several frames");
+    let t = h.state().shortest_cycle_s().unwrap();
+    assert!(t > 0.49 && t < 0.84, "{t}");
+    h.get_by_label_contains("the torque binds");
+    h.get_by_label(&format!("Set Tc = {t:.3} s")).click();
+    h.run_steps(2);
+    assert_eq!(h.state().settings().cycle_time_s, t);
+}

@@ -75,6 +75,8 @@ pub struct H4App {
     gain_map: Option<crate::gain_map::GainMap>,
     map_spec: crate::gain_map::MapSpec,
     gain_map_open: bool,
+    /// The shortest-cycle search, or why it could not start.
+    shortest: Option<Result<crate::min_cycle_job::MinCycleJob, String>>,
 }
 
 /// How long a control the help points at stays outlined (s).
@@ -173,6 +175,7 @@ impl H4App {
             gain_map: None,
             map_spec: crate::gain_map::MapSpec::default(),
             gain_map_open: false,
+            shortest: None,
         };
         if app.robot.is_none() {
             app.notices
@@ -297,14 +300,22 @@ impl H4App {
         if self.runner.playing {
             ctx.request_repaint();
         }
+        let (lo, hi) = (*GAIN_MAP_BUDGET_S.start(), *GAIN_MAP_BUDGET_S.end());
+        let budget = if dt.is_finite() {
+            web_time::Duration::from_secs_f64((GAIN_MAP_SHARE * dt).clamp(lo, hi))
+        } else {
+            web_time::Duration::from_secs_f64(lo)
+        };
         if let Some(map) = self.gain_map.as_mut().filter(|m| !m.is_complete()) {
-            let (lo, hi) = (*GAIN_MAP_BUDGET_S.start(), *GAIN_MAP_BUDGET_S.end());
-            let budget = if dt.is_finite() {
-                (GAIN_MAP_SHARE * dt).clamp(lo, hi)
-            } else {
-                lo
-            };
-            map.advance(web_time::Duration::from_secs_f64(budget));
+            map.advance(budget);
+            ctx.request_repaint();
+        }
+        if let Some(Ok(job)) = self
+            .shortest
+            .as_mut()
+            .filter(|j| j.as_ref().is_ok_and(|j| !j.is_complete()))
+        {
+            job.advance(budget);
             ctx.request_repaint();
         }
         self.update_assembly_modes();
@@ -576,6 +587,16 @@ impl H4App {
                 }
             }
             Command::LoadGains(gains) => self.load_gains(gains, ctx),
+            Command::FindShortestCycle => {
+                self.shortest = Some(crate::min_cycle_job::MinCycleJob::new(&self.settings));
+            }
+            Command::SetCycleTime(t) => {
+                let range = crate::settings::CYCLE_TIME_RANGE_S;
+                if range.contains(&t) {
+                    self.settings.cycle_time_s = t;
+                    self.apply(Command::CycleTimeChanged, ctx);
+                }
+            }
             Command::ToggleFig13 => {
                 self.fig13 = match self.fig13 {
                     Some(_) => None,
@@ -663,6 +684,26 @@ impl H4App {
                 ui::short_number(gains.sample_period_s * 1e3)
             ),
         );
+    }
+
+    /// The shortest-cycle search's answer (s), once found.
+    pub fn shortest_cycle_s(&self) -> Option<f64> {
+        self.shortest.as_ref()?.as_ref().ok()?.answer_s()
+    }
+
+    /// The shortest-cycle search as the playback section shows it.
+    fn shortest_view(&self) -> Option<ui::ShortestCycleView> {
+        Some(match self.shortest.as_ref()? {
+            Ok(job) => ui::ShortestCycleView {
+                text: job.summary(),
+                answer_s: job.answer_s(),
+                running: !job.is_complete(),
+            },
+            Err(why) => ui::ShortestCycleView {
+                text: format!("No search: {why}."),
+                ..ui::ShortestCycleView::default()
+            },
+        })
     }
 
     /// Cells of the gain map computed, of all (none when there is no map).

@@ -157,6 +157,7 @@ impl H4App {
             max_torque_nm: self.limits().max_torque_nm,
             stability: self.stability(),
             highlight: self.highlighted(ctx),
+            shortest: self.shortest_view(),
         }
     }
 

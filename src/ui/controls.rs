@@ -14,7 +14,7 @@ use crate::settings::{
 };
 
 /// Read-only run state the controls show.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct ControlsView {
     pub playing: bool,
     pub time_s: f64,
@@ -27,6 +27,17 @@ pub struct ControlsView {
     pub stability: Option<h4_core::LoopStability>,
     /// The control to point at (from the help), if any.
     pub highlight: Option<Control>,
+    /// The shortest-cycle search, if one was asked for.
+    pub shortest: Option<ShortestCycleView>,
+}
+
+/// The shortest-cycle search as the playback section shows it.
+#[derive(Clone, Debug, Default)]
+pub struct ShortestCycleView {
+    pub text: String,
+    /// The answer (s), once found.
+    pub answer_s: Option<f64>,
+    pub running: bool,
 }
 
 /// Screen rectangles of the playback buttons (for the browser test).
@@ -117,6 +128,33 @@ pub fn transport_ui(
     rects
 }
 
+/// "Shortest Tc": the search's button, what it found, and a button to use it.
+fn shortest_cycle_ui(ui: &mut egui::Ui, view: &ControlsView, out: &mut Vec<Command>) {
+    let running = view.shortest.as_ref().is_some_and(|v| v.running);
+    ui.horizontal(|ui| {
+        let button = ui.add_enabled(!running, egui::Button::new("Shortest Tc"));
+        if explained(ui, button, Control::ShortestCycle, view.highlight).clicked() {
+            out.push(Command::FindShortestCycle);
+        }
+        if running {
+            ui.spinner();
+        }
+        let answer = view.shortest.as_ref().and_then(|v| v.answer_s);
+        if let Some(t) = answer {
+            let in_range = CYCLE_TIME_RANGE_S.contains(&t);
+            let set = ui
+                .add_enabled(in_range, egui::Button::new(format!("Set Tc = {t:.3} s")))
+                .on_disabled_hover_text("Outside the cycle times the slider accepts");
+            if set.clicked() {
+                out.push(Command::SetCycleTime(t));
+            }
+        }
+    });
+    if let Some(v) = &view.shortest {
+        ui.label(egui::RichText::new(&v.text).small());
+    }
+}
+
 /// What drives the robot.
 pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView, out: &mut Vec<Command>) {
     let mut mode = s.mode;
@@ -156,7 +194,8 @@ pub fn playback_ui(
     let tc = ui.add(
         egui::Slider::new(&mut s.cycle_time_s, CYCLE_TIME_RANGE_S)
             .text("cycle time Tc (s)")
-            .fixed_decimals(2),
+            // Whole milliseconds, as the shortest-cycle search finds them.
+            .fixed_decimals(3),
     );
     let tc = explained(ui, tc, Control::CycleTime, h);
     if tc.drag_stopped() || (tc.changed() && !tc.dragged()) {
@@ -194,6 +233,7 @@ pub fn playback_ui(
     if corners.drag_stopped() || (corners.changed() && !corners.dragged()) {
         out.push(Command::CycleTimeChanged);
     }
+    shortest_cycle_ui(ui, view, out);
     egui::CollapsingHeader::new("Law profile s(τ)")
         .id_salt("law_profile")
         .show(ui, |ui| {

@@ -84,6 +84,10 @@ pub use simulation::SimError;
 pub use simulation::Simulation;
 pub use simulation::StepFailure;
 pub use simulation::StepRecord;
+pub use simulation::{
+    cycle_of, law_description, min_cycle_time, probe_cycle, Binding, CycleProbe, MinCycle,
+    MinCycleError, MinCycleSearch, MIN_CYCLE_WINDOW_MS,
+};
 pub use trajectory::AdeptCycle;
 pub use trajectory::CartesianSample;
 pub use trajectory::JointReference;

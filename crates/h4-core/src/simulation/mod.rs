@@ -6,6 +6,7 @@ mod error;
 mod integrator;
 mod interpolation;
 mod metrics;
+mod min_cycle;
 mod record;
 mod simulator;
 
@@ -16,5 +17,9 @@ pub use config::{PlantStep, SimConfig};
 pub use error::{HaltReason, SimError};
 pub use integrator::{integrate_step, Integrator, PlantState, StepFailure};
 pub use metrics::Metrics;
+pub use min_cycle::{
+    cycle_of, law_description, min_cycle_time, probe_cycle, Binding, MinCycle, MinCycleError,
+    MinCycleSearch, Probe as CycleProbe, WINDOW_MS as MIN_CYCLE_WINDOW_MS,
+};
 pub use record::StepRecord;
 pub use simulator::Simulation;
