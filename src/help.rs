@@ -112,12 +112,14 @@ pub enum Control {
     GainMap,
     /// "Shortest Tc": the shortest cycle within the drive's limits.
     ShortestCycle,
+    /// The payload's own inertia about the vertical.
+    PayloadInertia,
 }
 
 impl Control {
     /// Every control, in declaration order (`ALL[i] as usize == i`, checked by a test).
     #[cfg_attr(not(test), allow(dead_code))] // only the tests walk every control
-    pub const ALL: [Self; 60] = [
+    pub const ALL: [Self; 61] = [
         Self::Mode,
         Self::Play,
         Self::Pause,
@@ -178,6 +180,7 @@ impl Control {
         Self::DesiredGhost,
         Self::GainMap,
         Self::ShortestCycle,
+        Self::PayloadInertia,
     ];
 
     /// A short name, as on screen where the control has one ("Kp", "Cycle time").
@@ -244,6 +247,7 @@ impl Control {
             Self::DesiredGhost => "Desired ghost",
             Self::GainMap => "Gain map",
             Self::ShortestCycle => "Shortest Tc",
+            Self::PayloadInertia => "Payload inertia",
         }
     }
 
@@ -267,6 +271,7 @@ impl Control {
             Self::Kv => Some("N·m·s/rad"),
             Self::SamplePeriod | Self::CsvInterval => Some("ms"),
             Self::Payload => Some("kg"),
+            Self::PayloadInertia => Some("kg·m²"),
             Self::TargetX | Self::TargetY | Self::TargetZ => Some("mm"),
             _ => None,
         }
@@ -334,6 +339,7 @@ impl Control {
             Self::Replay => "Play the recorded run back from the timeline's cursor, at the replay speed; Play goes back to the live run.",
             Self::Timeline => "The recorded instant shown (s): drag to move the 3D robot to what it did then; every chart marks it.",
             Self::ReplaySpeed => "Simulated seconds per real second when the recording plays back (no unit), 0.01 to 1.",
+            Self::PayloadInertia => "The payload's own inertia about the vertical (kg·m²), 0 to 0.01, added to i_bc in eq. 4: it acts when the plate turns (plate turn α).",
             Self::ShortestCycle => "Find the shortest cycle within the motors' 14 N·m and rated speed, for these gains, law and payload, saturation off (bisection to 1 ms).",
             Self::GainMap => "Run the Adept cycle over a grid of two gains (Kp × Kd, or any two of Kp, Kd, Kv, ΔT) and map max motor error and peak torque; unstable cells are marked, a click runs a cell's gains.",
             Self::DesiredGhost => "Draw where the robot should be (θd, Xd) as a ghost, and the real robot with its error magnified by the error scale, so a lag of a few mrad shows.",
@@ -500,7 +506,7 @@ pub const ABOUT_H4: &[Section] = &[
         title: "Its parts",
         body: "Base: four direct-drive motors (14 N·m, 3.75 rev/s), their axes horizontal, neighbouring ones at 90°. Arms: one 0.26 m aluminium tube per motor, with 130° between its stops. Rods: eight 0.48 m rods, two per arm forming a parallelogram, on ball joints. Traveling plate: two lateral bars, each carried by two legs, joined by two vertical hinges to a central bar that turns by α and carries the tool.",
         equations: &[],
-        controls: &[Control::Payload],
+        controls: &[Control::Payload, Control::PayloadInertia],
     },
     Section {
         title: "Inverse kinematics",
@@ -546,7 +552,7 @@ pub const ABOUT_H4: &[Section] = &[
             "τ = (I_va + I_m)·d²θ/dt² + J^T·M_bc·(d²X/dt² − g) + Σk (Tk·J)^T·M_bl·(d²pk/dt² − g)   (eq. 4)",
             "τ = I(θ)·d²θ/dt² + h(θ, dθ/dt)   (eq. 5)",
         ],
-        controls: &[Control::Payload],
+        controls: &[Control::Payload, Control::PayloadInertia],
     },
     Section {
         title: "Motor drive",
@@ -591,6 +597,7 @@ pub const ABOUT_H4: &[Section] = &[
             Control::Controller,
             Control::Kv,
             Control::Payload,
+            Control::PayloadInertia,
             Control::ModelKnowsPayload,
             Control::PaperRun,
             Control::Fig13,
@@ -785,6 +792,10 @@ mod tests {
             (Control::CycleTime, range(&CYCLE_TIME_RANGE_S, same)),
             (Control::PlateTurn, range(&ROTATION_RANGE_DEG, same)),
             (Control::Payload, range(&PAYLOAD_RANGE_KG, same)),
+            (
+                Control::PayloadInertia,
+                range(&crate::settings::PAYLOAD_INERTIA_RANGE_KGM2, same),
+            ),
             (Control::CsvInterval, range(&CSV_INTERVAL_RANGE_MS, same)),
             (Control::TargetX, range(&b.x_m, milli)),
             (Control::TargetY, range(&b.y_m, milli)),

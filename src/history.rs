@@ -130,10 +130,16 @@ impl PathTrace {
         PlotPoint::new(d.x - scale * e[0], d.y - scale * e[1])
     }
 
-    /// The desired and magnified actual points of the sample nearest `t_s`.
-    pub fn at(&self, t_s: f64, scale: f64) -> Option<(PlotPoint, PlotPoint)> {
+    /// The desired point (x, z, mm) of the sample nearest `t_s` (0 when empty).
+    fn desired_at(&self, t_s: f64) -> [f64; 2] {
+        self.nearest(t_s)
+            .map_or([0.0; 2], |k| [self.desired_mm[k].x, self.desired_mm[k].y])
+    }
+
+    /// Index of the sample nearest `t_s`.
+    fn nearest(&self, t_s: f64) -> Option<usize> {
         let after = self.t_s.partition_point(|t| *t < t_s);
-        let k = [after.checked_sub(1), Some(after)]
+        [after.checked_sub(1), Some(after)]
             .into_iter()
             .flatten()
             .filter(|&k| k < self.t_s.len())
@@ -141,7 +147,12 @@ impl PathTrace {
                 (self.t_s[a] - t_s)
                     .abs()
                     .total_cmp(&(self.t_s[b] - t_s).abs())
-            })?;
+            })
+    }
+
+    /// The desired and magnified actual points of the sample nearest `t_s`.
+    pub fn at(&self, t_s: f64, scale: f64) -> Option<(PlotPoint, PlotPoint)> {
+        let k = self.nearest(t_s)?;
         Some((self.desired_mm[k], self.magnified(k, scale)))
     }
 }
@@ -231,13 +242,17 @@ impl History {
             .chain(&self.torque_nm)
             .chain(&self.speed_rad_s);
         let dt = (to - from) / n as f64;
-        let values = series
-            .map(|s| {
-                (0..n)
-                    .map(|k| s.nearest(from + (k as f64 + 0.5) * dt) as f32)
-                    .collect()
-            })
+        let at = |k: usize| from + (k as f64 + 0.5) * dt;
+        let mut values: Vec<Vec<f32>> = series
+            .map(|s| (0..n).map(|k| s.nearest(at(k)) as f32).collect())
             .collect();
+        for axis in 0..2 {
+            values.push(
+                (0..n)
+                    .map(|k| self.path.desired_at(at(k))[axis] as f32)
+                    .collect(),
+            );
+        }
         Some(RunSignals {
             cycle_s: to - from,
             values,
@@ -301,5 +316,44 @@ mod tests {
         }
         assert!(s.len() <= 200);
         assert_eq!(s.since(9_950.0).len(), 50);
+    }
+
+    /// A run's cycle resampled as the run library keeps it: every signal, the desired path
+    /// from S (x = −150 mm) to E (+150 mm), and the x–z path rebuilt from it.
+    #[test]
+    fn a_cycle_resamples_into_the_librarys_signals() {
+        use crate::run_library::{SignalGroup, SIGNALS, SIGNAL_SAMPLES};
+        let mut history = History::new(0.002, 30.0);
+        let cycle = h4_core::AdeptCycle::new(0.84).unwrap();
+        h4_core::run_cycle(
+            h4_core::Params::default(),
+            h4_core::SimConfig::default(),
+            cycle,
+            |r| history.record(r),
+        )
+        .unwrap();
+        assert!(
+            history.resampled((0.0, 0.9), 10).is_none(),
+            "past the history"
+        );
+        let s = history.resampled((0.0, 0.84), SIGNAL_SAMPLES).unwrap();
+        assert_eq!(s.values.len(), SIGNALS);
+        assert!(s.values.iter().all(|v| v.len() == SIGNAL_SAMPLES));
+        let dx = &s.values[SignalGroup::DesiredPathXz.range().start];
+        let (lo, hi) = dx
+            .iter()
+            .fold((f32::MAX, f32::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+        assert!(
+            (lo + 150.0).abs() < 0.5 && (hi - 150.0).abs() < 0.5,
+            "{lo} {hi}"
+        );
+        // Sample 100 sits at 0.423 s: the joint error there is the history's nearest one.
+        let t = 0.84 * 100.5 / SIGNAL_SAMPLES as f64;
+        let e1 = history.joint_error_mrad[0].nearest(t) as f32;
+        assert_eq!(s.values[0][100], e1);
+        // Unmagnified, the rebuilt path is the actual one: desired minus the plate error.
+        let path = s.path_xz(1.0);
+        let ex = s.values[4][100];
+        assert!((path[100][0] - (f64::from(dx[100]) - f64::from(ex))).abs() < 1e-9);
     }
 }

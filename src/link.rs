@@ -2,9 +2,9 @@
 //!
 //! Format: `#v=1&mode=adept&ctrl=dynamic&kp=100&kd=2.5&kv=11&dt_ms=1&sat=1&payload_kg=0&tc_s=0.84&speed=0.25&loop=1&x=0&y=0&z=-0.52&alpha_deg=0&wm=0&rot_deg=0`
 //! (`wm`: working mode 0..15, bit i set when leg i+1 is elbow-in; `rot_deg`: the plate's turn
-//! during the Adept transfer), then `&late=0&model_payload=1&law=quintic&corner=0` (commands
-//! one sample late; the dynamic model knows the payload; the cycle's motion law and corner
-//! rounding), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
+//! during the Adept transfer), then `&late=0&model_payload=1&law=quintic&corner=0&payload_inertia=0`
+//! (commands one sample late; the dynamic model knows the payload; the cycle's motion law and
+//! corner rounding; the payload's own inertia in kg·m²), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
 //! slice, ellipsoids, assembly modes, Jacobian panel) and, while a lesson is open,
 //! `&lesson=L.S` (lesson L, step S, from 0).
 //! Every key is optional except `v`; a link with an unknown key, a bad number or an
@@ -16,7 +16,8 @@ use h4_core::Gains;
 
 use crate::settings::{
     LawChoice, LessonProgress, Mode, Settings, CORNER_OVERLAP_RANGE, CYCLE_TIME_RANGE_S,
-    PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG, TARGET_BOUNDS,
+    PAYLOAD_INERTIA_RANGE_KGM2, PAYLOAD_RANGE_KG, PLAYBACK_SPEED_RANGE, ROTATION_RANGE_DEG,
+    TARGET_BOUNDS,
 };
 
 /// Version written into links; older or newer links are refused with a notice.
@@ -68,11 +69,12 @@ pub fn encode(s: &Settings) -> String {
         s.rotation_deg,
     );
     link.push_str(&format!(
-        "&late={}&model_payload={}&law={}&corner={}",
+        "&late={}&model_payload={}&law={}&corner={}&payload_inertia={}",
         u8::from(s.computation_delay),
         u8::from(s.model_knows_payload),
         s.motion_law.name(),
-        s.corner_overlap
+        s.corner_overlap,
+        s.payload_inertia_kgm2
     ));
     let v = &s.views;
     link.push_str(&format!(
@@ -199,6 +201,9 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
             "corner" => s.corner_overlap = in_range(key, value, &CORNER_OVERLAP_RANGE)?,
             "model_payload" => s.model_knows_payload = flag(key, value)?,
             "payload_kg" => s.payload_kg = in_range(key, value, &PAYLOAD_RANGE_KG)?,
+            "payload_inertia" => {
+                s.payload_inertia_kgm2 = in_range(key, value, &PAYLOAD_INERTIA_RANGE_KGM2)?
+            }
             "tc_s" => s.cycle_time_s = in_range(key, value, &CYCLE_TIME_RANGE_S)?,
             "rot_deg" => s.rotation_deg = in_range(key, value, &ROTATION_RANGE_DEG)?,
             "speed" => s.playback_speed = in_range(key, value, &PLAYBACK_SPEED_RANGE)?,

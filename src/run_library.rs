@@ -26,13 +26,15 @@ const STORAGE_KEY: &str = "h4_runs";
 const MAX_STORED_BYTES: usize = 4 << 20;
 
 /// The plotted quantities a run keeps, each a group of signals: motor errors θd − θ (mrad,
-/// 4), plate errors Xd − X (mm, 3), torques (N·m, 4), motor speeds (rad/s, 4).
+/// 4), plate errors Xd − X (mm, 3), torques (N·m, 4), motor speeds (rad/s, 4), and the desired
+/// plate path in x and z (mm, 2) for the x–z plot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SignalGroup {
     JointError,
     PlateError,
     Torque,
     Speed,
+    DesiredPathXz,
 }
 
 impl SignalGroup {
@@ -43,12 +45,13 @@ impl SignalGroup {
             Self::PlateError => 4..7,
             Self::Torque => 7..11,
             Self::Speed => 11..15,
+            Self::DesiredPathXz => 15..17,
         }
     }
 }
 
 /// Signals in a run: every group's, in order.
-pub const SIGNALS: usize = 15;
+pub const SIGNALS: usize = 17;
 
 /// One complete cycle of a run, decimated: [`SIGNAL_SAMPLES`] values per signal, evenly
 /// spaced over the cycle (sample k at (k + ½)/n of it).
@@ -70,6 +73,23 @@ impl RunSignals {
                 .values
                 .iter()
                 .all(|v| v.len() <= SIGNAL_SAMPLES && v.iter().all(|x| x.is_finite()))
+    }
+
+    /// The cycle's actual plate path in x–z with its error magnified `scale` times
+    /// (desired − scale·error, mm), as the x–z plot draws the live run's.
+    pub fn path_xz(&self, scale: f64) -> Vec<[f64; 2]> {
+        let get = |i: usize| self.values.get(i).map_or(&[][..], Vec::as_slice);
+        let (ex, ez) = (get(4), get(6));
+        let desired = SignalGroup::DesiredPathXz.range();
+        let (dx, dz) = (get(desired.start), get(desired.start + 1));
+        (0..dx.len().min(dz.len()).min(ex.len()).min(ez.len()))
+            .map(|k| {
+                [
+                    f64::from(dx[k]) - scale * f64::from(ex[k]),
+                    f64::from(dz[k]) - scale * f64::from(ez[k]),
+                ]
+            })
+            .collect()
     }
 
     /// Signal `index` repeated over every cycle meeting [from, to] (s of simulated time, cycles
@@ -112,6 +132,8 @@ pub struct RunSettings {
     pub motion_law: LawChoice,
     pub corner_overlap: f64,
     pub payload_kg: f64,
+    #[serde(default)]
+    pub payload_inertia_kgm2: f64,
     pub saturation: bool,
     pub computation_delay: bool,
     pub model_knows_payload: bool,
@@ -127,6 +149,7 @@ impl RunSettings {
             motion_law: s.motion_law,
             corner_overlap: s.corner_overlap,
             payload_kg: s.payload_kg,
+            payload_inertia_kgm2: s.payload_inertia_kgm2,
             saturation: s.saturation,
             computation_delay: s.computation_delay,
             model_knows_payload: s.model_knows_payload,
@@ -142,6 +165,7 @@ impl RunSettings {
         s.motion_law = self.motion_law;
         s.corner_overlap = self.corner_overlap;
         s.payload_kg = self.payload_kg;
+        s.payload_inertia_kgm2 = self.payload_inertia_kgm2;
         s.saturation = self.saturation;
         s.computation_delay = self.computation_delay;
         s.model_knows_payload = self.model_knows_payload;

@@ -33,6 +33,7 @@ pub const STEP_DURATION_S: f64 = 0.01;
 pub fn params_and_config(s: &Settings) -> (Params, SimConfig) {
     let mut params = Params::default();
     params.inertia.payload_kg = s.payload_kg;
+    params.inertia.payload_inertia_kgm2 = s.payload_inertia_kgm2;
     let config = SimConfig {
         controller: s.controller,
         gains: s.gains,

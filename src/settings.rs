@@ -16,6 +16,8 @@ pub const PLAYBACK_SPEED_RANGE: core::ops::RangeInclusive<f64> = 0.01..=1.0;
 pub const ROTATION_RANGE_DEG: RangeInclusive<f64> = -70.0..=70.0;
 /// Payload added to the central bar (kg).
 pub const PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=2.0;
+/// The payload's own inertia about the vertical (kg·m²): a 2 kg cylinder 20 cm across is 0.01.
+pub const PAYLOAD_INERTIA_RANGE_KGM2: RangeInclusive<f64> = 0.0..=0.01;
 /// Size of text and widgets chosen by the user (egui zoom factor, on top of the browser's).
 pub const TEXT_ZOOM_RANGE: RangeInclusive<f32> = 0.75..=2.0;
 /// Simulated time between the rows of the run CSV (ms).
@@ -134,6 +136,8 @@ pub struct Settings {
     /// The dynamic controller's model knows the payload (else it assumes none).
     pub model_knows_payload: bool,
     pub payload_kg: f64,
+    /// The payload's own inertia about the vertical (kg·m²), in [`PAYLOAD_INERTIA_RANGE_KGM2`].
+    pub payload_inertia_kgm2: f64,
     pub cycle_time_s: f64,
     /// Turn of the plate from S to E in the Adept cycle (°; 0 in the paper).
     pub rotation_deg: f64,
@@ -311,6 +315,7 @@ impl Default for Settings {
             computation_delay: false,
             model_knows_payload: true,
             payload_kg: 0.0,
+            payload_inertia_kgm2: 0.0,
             cycle_time_s: 0.84,
             rotation_deg: 0.0,
             motion_law: LawChoice::Quintic,
@@ -344,6 +349,11 @@ impl Settings {
         self.corner_overlap = clamp(self.corner_overlap, &CORNER_OVERLAP_RANGE, d.corner_overlap);
         self.playback_speed = clamp(self.playback_speed, &PLAYBACK_SPEED_RANGE, d.playback_speed);
         self.payload_kg = clamp(self.payload_kg, &PAYLOAD_RANGE_KG, d.payload_kg);
+        self.payload_inertia_kgm2 = clamp(
+            self.payload_inertia_kgm2,
+            &PAYLOAD_INERTIA_RANGE_KGM2,
+            d.payload_inertia_kgm2,
+        );
         self.plot_window_s = clamp(self.plot_window_s, &(0.2..=20.0), d.plot_window_s);
         if self.gains.validate().is_err() {
             self.gains = d.gains;

@@ -128,30 +128,25 @@ pub fn transport_ui(
     rects
 }
 
-/// "Shortest Tc": the search's button, what it found, and a button to use it.
+/// "Shortest Tc": the search's button and, once found, a button to use the answer (the
+/// search's words go under the row).
 fn shortest_cycle_ui(ui: &mut egui::Ui, view: &ControlsView, out: &mut Vec<Command>) {
     let running = view.shortest.as_ref().is_some_and(|v| v.running);
-    ui.horizontal(|ui| {
-        let button = ui.add_enabled(!running, egui::Button::new("Shortest Tc"));
-        if explained(ui, button, Control::ShortestCycle, view.highlight).clicked() {
-            out.push(Command::FindShortestCycle);
+    let button = ui.add_enabled(!running, egui::Button::new("Shortest Tc"));
+    if explained(ui, button, Control::ShortestCycle, view.highlight).clicked() {
+        out.push(Command::FindShortestCycle);
+    }
+    if running {
+        ui.spinner();
+    }
+    if let Some(t) = view.shortest.as_ref().and_then(|v| v.answer_s) {
+        let in_range = CYCLE_TIME_RANGE_S.contains(&t);
+        let set = ui
+            .add_enabled(in_range, egui::Button::new(format!("Set Tc = {t:.3} s")))
+            .on_disabled_hover_text("Outside the cycle times the slider accepts");
+        if set.clicked() {
+            out.push(Command::SetCycleTime(t));
         }
-        if running {
-            ui.spinner();
-        }
-        let answer = view.shortest.as_ref().and_then(|v| v.answer_s);
-        if let Some(t) = answer {
-            let in_range = CYCLE_TIME_RANGE_S.contains(&t);
-            let set = ui
-                .add_enabled(in_range, egui::Button::new(format!("Set Tc = {t:.3} s")))
-                .on_disabled_hover_text("Outside the cycle times the slider accepts");
-            if set.clicked() {
-                out.push(Command::SetCycleTime(t));
-            }
-        }
-    });
-    if let Some(v) = &view.shortest {
-        ui.label(egui::RichText::new(&v.text).small());
     }
 }
 
@@ -189,8 +184,14 @@ pub fn playback_ui(
     if s.mode != Mode::Adept {
         return;
     }
-    let looping = ui.checkbox(&mut s.looping, "Loop the cycle");
-    explained(ui, looping, Control::Loop, h);
+    ui.horizontal(|ui| {
+        let looping = ui.checkbox(&mut s.looping, "Loop the cycle");
+        explained(ui, looping, Control::Loop, h);
+        shortest_cycle_ui(ui, view, out);
+    });
+    if let Some(v) = &view.shortest {
+        ui.label(egui::RichText::new(&v.text).small());
+    }
     let tc = ui.add(
         egui::Slider::new(&mut s.cycle_time_s, CYCLE_TIME_RANGE_S)
             .text("cycle time Tc (s)")
@@ -233,7 +234,6 @@ pub fn playback_ui(
     if corners.drag_stopped() || (corners.changed() && !corners.dragged()) {
         out.push(Command::CycleTimeChanged);
     }
-    shortest_cycle_ui(ui, view, out);
     egui::CollapsingHeader::new("Law profile s(τ)")
         .id_salt("law_profile")
         .show(ui, |ui| {
@@ -344,6 +344,23 @@ fn gains_rows(ui: &mut egui::Ui, s: &mut Settings, h: Option<Control>) -> bool {
             .range(PAYLOAD_RANGE_KG)
             .speed(0.01),
         Control::Payload,
+        h,
+    )
+    .changed();
+    ui.end_row();
+    // A payload's inertia only once there is a payload (the row would crowd the panel).
+    if s.payload_kg <= 0.0 && s.payload_inertia_kgm2 <= 0.0 {
+        return changed;
+    }
+    changed |= labelled(
+        ui,
+        "payload inertia (kg·m²)",
+        egui::DragValue::new(&mut s.payload_inertia_kgm2)
+            .update_while_editing(false)
+            .range(crate::settings::PAYLOAD_INERTIA_RANGE_KGM2)
+            .speed(1e-4)
+            .fixed_decimals(4),
+        Control::PayloadInertia,
         h,
     )
     .changed();

@@ -360,6 +360,18 @@ fn path_chart_ui(
                     .color(ACTUAL_PATH)
                     .width(width),
             );
+            for overlay in view.overlays {
+                let path = overlay.signals.path_xz(f64::from(scale));
+                plot_ui.line(
+                    Line::new(
+                        "",
+                        PlotPoints::Owned(path.into_iter().map(Into::into).collect()),
+                    )
+                    .color(overlay.colour)
+                    .width(width * 0.7)
+                    .allow_hover(false),
+                );
+            }
             if let Some((d, a)) = marker {
                 for (p, colour) in [(d, DESIRED_PATH), (a, ACTUAL_PATH)] {
                     plot_ui.points(

@@ -24,11 +24,11 @@ pub const MODEL_LIMITS: [ModelLimit; 7] = [
     },
     ModelLimit {
         title: "Payload",
-        explanation: "The payload is a point mass at the tool, and the dynamic controller's model knows it exactly. A real payload is not known exactly and has its own inertia.",
+        explanation: "By default the payload is a point mass at the tool that the dynamic controller's model knows exactly. It can be given its own inertia about the vertical, and the model can be left not knowing it; either way it stays rigid and centred on the tool.",
     },
     ModelLimit {
         title: "Ideal controller timing",
-        explanation: "Every ΔT the motor angles are read and the new command is applied at the same instant: no computation delay, no sensor noise, no quantisation.",
+        explanation: "By default every ΔT the motor angles are read and the new command is applied at the same instant; the command can instead reach the drivers one sample late. There is no sensor noise and no quantisation.",
     },
     ModelLimit {
         title: "Friction",

@@ -90,3 +90,72 @@ fn a_model_payload_out_of_range_is_refused_by_name() {
         assert!(err.to_string().contains("model_payload_kg"), "{kg}: {err}");
     }
 }
+
+/// One dynamic-control cycle turning the plate by `turn_deg`, 1 kg payload with its own
+/// inertia, saturation off: its metrics and the motor torques at every step.
+fn turning_torques(
+    turn_deg: f64,
+    inertia_kgm2: f64,
+    config: SimConfig,
+) -> (Metrics, Vec<glam::DVec4>) {
+    let mut params = Params::default();
+    params.inertia.payload_kg = 1.0;
+    params.inertia.payload_inertia_kgm2 = inertia_kgm2;
+    let cycle = AdeptCycle::with_rotation(0.84, turn_deg.to_radians()).unwrap();
+    let config = SimConfig {
+        saturation: false,
+        ..config
+    };
+    let mut torques = Vec::new();
+    let m = run_cycle(params, config, cycle, |r| torques.push(r.torque)).unwrap();
+    (m, torques)
+}
+
+fn turning(turn_deg: f64, inertia_kgm2: f64, config: SimConfig) -> Metrics {
+    turning_torques(turn_deg, inertia_kgm2, config).0
+}
+
+/// The payload's own inertia about the vertical acts only when the plate turns (it multiplies
+/// α̈ in eq. 4 and the plant): without a turn the run is the same but for rounding; with a 60°
+/// turn a 2.5e-3 kg·m² payload (a 2 kg cylinder 10 cm across would be that) changes the motor
+/// torques by over a newton-metre while the plate turns (not always upwards: the peak itself
+/// fell, 19.9 → 18.9 N·m, as the turn's torque adds to or cancels the translation's), and the
+/// dynamic controller whose model knows it tracks better than one taking the payload for a
+/// point mass.
+#[test]
+fn the_payloads_inertia_matters_when_the_plate_turns() {
+    let paper = SimConfig::default();
+    let point = turning(0.0, 0.0, paper);
+    let no_turn = turning(0.0, 2.5e-3, paper);
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
+    assert!(
+        same(no_turn.worst_torque_nm(), point.worst_torque_nm())
+            && same(
+                no_turn.worst_joint_error_rad(),
+                point.worst_joint_error_rad()
+            ),
+        "no turn, no effect (but rounding): {no_turn:?} vs {point:?}"
+    );
+    let (_, light) = turning_torques(60.0, 0.0, paper);
+    let (heavy, heavy_torques) = turning_torques(60.0, 2.5e-3, paper);
+    let change = light
+        .iter()
+        .zip(&heavy_torques)
+        .map(|(a, b)| (*a - *b).abs().max_element())
+        .fold(0.0, f64::max);
+    assert!(change > 1.0, "the torques change by {change} N·m at most");
+    let ignorant = turning(
+        60.0,
+        2.5e-3,
+        SimConfig {
+            model_payload_kg: Some(1.0),
+            ..paper
+        },
+    );
+    assert!(
+        ignorant.worst_joint_error_rad() > 1.5 * heavy.worst_joint_error_rad(),
+        "model without the inertia {} mrad, with it {} mrad",
+        ignorant.worst_joint_error_rad() * 1e3,
+        heavy.worst_joint_error_rad() * 1e3
+    );
+}

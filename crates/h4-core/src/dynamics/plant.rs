@@ -115,7 +115,7 @@ impl Plant {
             end_weight: ring + pipe / 2.0,
             lateral_mass: i.lateral_bar_mass_kg,
             plate_mass: i.plate_mass_kg(),
-            plate_inertia: i.central_bar_inertia_kgm2,
+            plate_inertia: i.plate_inertia_kgm2(),
             gravity: i.gravity_m_s2,
             viscous: if options.friction {
                 friction.viscous_nm_per_rad_s

@@ -33,7 +33,7 @@ impl SimplifiedModel {
         Self {
             motor_side_inertia_kgm2: i.arm_inertia_kgm2 + half_leg * l * l + i.motor_inertia_kgm2,
             plate_mass_kg: i.plate_mass_kg(),
-            plate_inertia_kgm2: i.central_bar_inertia_kgm2,
+            plate_inertia_kgm2: i.plate_inertia_kgm2(),
             lateral_mass_kg: i.lateral_bar_mass_kg + 2.0 * half_leg,
             gravity_m_s2: i.gravity_m_s2,
         }

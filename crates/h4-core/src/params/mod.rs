@@ -69,6 +69,9 @@ pub struct Inertia {
     pub lateral_bar_mass_kg: f64,
     /// Payload carried by the tool, added to the central bar (0 kg).
     pub payload_kg: f64,
+    /// The payload's own inertia about the vertical through O_t, added to i_bc (0 kg·m²: a
+    /// point mass). A 2 kg cylinder 10 cm across: ½·m·r² = 2.5e-3 kg·m².
+    pub payload_inertia_kgm2: f64,
     /// Magnitude of gravity along −z_b (9.81 m/s²).
     pub gravity_m_s2: f64,
 }
@@ -133,6 +136,7 @@ impl Default for Inertia {
             central_bar_inertia_kgm2: 4.0e-4,
             lateral_bar_mass_kg: 0.08,
             payload_kg: 0.0,
+            payload_inertia_kgm2: 0.0,
             gravity_m_s2: 9.81,
         }
     }
@@ -169,6 +173,11 @@ impl Inertia {
     /// Central bar mass with the payload.
     pub fn plate_mass_kg(&self) -> f64 {
         self.central_bar_mass_kg + self.payload_kg
+    }
+
+    /// Central bar inertia about z with the payload's (i_bc of eq. 4 and the plant).
+    pub fn plate_inertia_kgm2(&self) -> f64 {
+        self.central_bar_inertia_kgm2 + self.payload_inertia_kgm2
     }
 }
 

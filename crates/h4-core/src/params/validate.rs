@@ -70,7 +70,7 @@ impl Params {
     }
 
     /// Every field with the range it must lie in.
-    fn bounded_fields(&self) -> [(&'static str, f64, RangeInclusive<f64>); 31] {
+    fn bounded_fields(&self) -> [(&'static str, f64, RangeInclusive<f64>); 32] {
         let g = &self.geometry;
         let i = &self.inertia;
         let l = &self.limits;
@@ -122,6 +122,11 @@ impl Params {
                 MASS_KG,
             ),
             ("inertia.payload_kg", i.payload_kg, 0.0..=100.0),
+            (
+                "inertia.payload_inertia_kgm2",
+                i.payload_inertia_kgm2,
+                0.0..=10.0,
+            ),
             ("inertia.gravity_m_s2", i.gravity_m_s2, 0.0..=100.0),
             ("limits.arm_min_rad", l.arm_min_rad, ANGLE_RAD),
             ("limits.arm_max_rad", l.arm_max_rad, ANGLE_RAD),

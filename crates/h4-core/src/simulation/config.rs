@@ -124,11 +124,13 @@ impl SimConfig {
     pub const MODEL_PAYLOAD_RANGE_KG: core::ops::RangeInclusive<f64> = 0.0..=100.0;
 
     /// The parameters the controller's simplified model is built from: the robot's, with the
-    /// payload it assumes.
+    /// payload it assumes. A payload it assumes is a point mass: it knows neither the true mass
+    /// nor the true payload's inertia.
     pub fn model_params(&self, params: &Params) -> Params {
         let mut model = params.clone();
         if let Some(kg) = self.model_payload_kg {
             model.inertia.payload_kg = kg;
+            model.inertia.payload_inertia_kgm2 = 0.0;
         }
         model
     }
