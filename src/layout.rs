@@ -16,7 +16,7 @@ const LARGE_SCREEN_ZOOM: f32 = 1.2;
 /// Share of the central area's height the plots get (the 3D view has the rest): more on a
 /// short window, where two rows of plots need most of it to stay readable.
 const PLOTS_SHARE: f32 = 0.42;
-const SHORT_PLOTS_SHARE: f32 = 0.6;
+const SHORT_PLOTS_SHARE: f32 = 0.62;
 /// Central heights (points) at and below which the short share holds, and from which the
 /// usual one does; in between it goes linearly.
 const SHORT_HEIGHT: f32 = 480.0;
@@ -132,7 +132,7 @@ mod tests {
     fn plots_share_the_height_and_leave_the_view_room() {
         assert!((plots_height(1000.0, false) - 420.0).abs() < 1e-3);
         // 1280×800 at 150 % zoom leaves about 480 points: the plots take more of it.
-        assert!((plots_height(480.0, false) - 288.0).abs() < 1e-3);
+        assert!((plots_height(480.0, false) - 297.6).abs() < 1e-3);
         // Short: the 3D view keeps its minimum.
         assert!((plots_height(400.0, false) - 220.0).abs() < 1e-3);
         // Shorter: the plots' minimum wins over the view's.

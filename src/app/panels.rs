@@ -27,7 +27,9 @@ impl H4App {
         widgets.play = rects.play;
         widgets.pause = rects.pause;
         widgets.reset = rects.reset;
-        self.status_bar_ui(ui);
+        let timeline = self.status_bar_ui(ui);
+        widgets.timeline = timeline.slider;
+        widgets.ghost_toggle = timeline.ghost;
         if controls {
             widgets.target_panel = self.controls_panel_ui(ui, &mut out);
         }
@@ -43,10 +45,7 @@ impl H4App {
             }
             // Without the side panel the metrics take a cell beside the plots.
             let metrics_beside = !side && !self.settings.presentation;
-            let timeline;
-            (widgets.plots, timeline) = self.plots_panel_ui(ui, metrics_beside);
-            widgets.timeline = timeline.slider;
-            widgets.ghost_toggle = timeline.ghost;
+            widgets.plots = self.plots_panel_ui(ui, metrics_beside);
         } else if side {
             let rects = self.kinematics_panel_ui(ui, &mut out);
             widgets.leg3_mode = rects.leg3_mode;
@@ -387,33 +386,58 @@ impl H4App {
         }
     }
 
-    fn status_bar_ui(&self, ui: &mut egui::Ui) {
-        egui::Panel::bottom("status_bar").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.label(egui::RichText::new(&self.backend).small().weak());
-                if let Some(ms) = self.frame_clock.median_ms() {
-                    ui.separator();
-                    ui.label(egui::RichText::new(format!("frame CPU: {ms:.1} ms")).small().weak())
-                        .on_hover_text("The app's own time per frame (logic, UI, plots, scene), median of the last 60 frames; drawing on the GPU is not in it");
-                }
-                if self.settings.mode.is_dynamic() {
-                    ui.separator();
-                    let cost_ms = self.runner.cost_per_sim_s * 1e3;
-                    let mut text = if cost_ms > 0.0 {
-                        format!("simulation: {cost_ms:.1} ms per simulated s")
-                    } else {
-                        "simulation: not run yet".to_owned()
-                    };
-                    if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
-                        text.push_str(&format!(
-                            " · running at {:.0} % of the requested speed",
-                            ratio * 100.0
-                        ));
-                    }
-                    ui.label(egui::RichText::new(text).small().weak());
-                }
+    /// The bottom row: in the dynamic modes the timeline (under the plots), then the app's own
+    /// figures at the right; the renderer's name on hover.
+    fn status_bar_ui(&mut self, ui: &mut egui::Ui) -> ui::TimelineRects {
+        egui::Panel::bottom("status_bar")
+            .show(ui, |ui| {
+                let status = self.status_text();
+                let about = format!(
+                    "{}. Frame: the app's own time per frame (logic, UI, plots, scene), median of the last 60 frames; drawing on the GPU is not in it. Simulation: wall time per simulated second.",
+                    self.backend
+                );
+                ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                    ui.label(egui::RichText::new(status).small().weak())
+                        .on_hover_text(about);
+                    ui.with_layout(egui::Layout::left_to_right(egui::Align::Center), |ui| {
+                        if !self.settings.mode.is_dynamic() {
+                            return ui::TimelineRects::default();
+                        }
+                        let view = ui::TimelineView {
+                            span: crate::replay::span(self.runner.records()),
+                            replay: self.replay,
+                            live_t_s: self.runner.time_s(),
+                        };
+                        ui::timeline_ui(ui, view, &mut self.settings, &mut self.commands)
+                    })
+                    .inner
+                })
+                .inner
+            })
+            .inner
+    }
+
+    /// "frame 2.9 ms · simulation 3.6 ms per simulated s", and whether playback keeps up.
+    fn status_text(&self) -> String {
+        let mut parts = Vec::new();
+        if let Some(ms) = self.frame_clock.median_ms() {
+            parts.push(format!("frame {ms:.1} ms"));
+        }
+        if self.settings.mode.is_dynamic() {
+            let cost_ms = self.runner.cost_per_sim_s * 1e3;
+            parts.push(if cost_ms > 0.0 {
+                format!("simulation {cost_ms:.1} ms per simulated s")
+            } else {
+                "simulation not run yet".to_owned()
             });
-        });
+            if let Some(ratio) = self.runner.speed_ratio().filter(|r| *r < 0.95) {
+                parts.push(format!("at {:.0} % of the asked speed", ratio * 100.0));
+            }
+        }
+        if parts.is_empty() {
+            parts.push(self.backend.clone());
+        }
+        parts.join(" · ")
     }
 
     /// The metrics of the run, titled by what they cover in this mode.
@@ -434,13 +458,12 @@ impl H4App {
         ui::metrics_ui(ui, &self.runner.metrics, &scope, max_torque);
     }
 
-    /// The plots and the timeline under them, sharing out the height left below the 3D view.
-    /// Returns each plot's rectangle and the timeline slider's.
+    /// The plots, sharing out the height left below the 3D view. Returns each plot's rectangle.
     fn plots_panel_ui(
         &mut self,
         ui: &mut egui::Ui,
         metrics_beside: bool,
-    ) -> (Vec<(PlotKind, egui::Rect)>, ui::TimelineRects) {
+    ) -> Vec<(PlotKind, egui::Rect)> {
         let limits = self.limits();
         let presenting = self.settings.presentation;
         let height = crate::layout::plots_height(ui.available_height(), presenting);
@@ -490,17 +513,6 @@ impl H4App {
                 if runs.gain_map {
                     self.commands.push(Command::ToggleGainMap);
                 }
-                let timeline = egui::Panel::bottom("timeline")
-                    .frame(egui::Frame::NONE)
-                    .show(ui, |ui| {
-                        let view = ui::TimelineView {
-                            span: crate::replay::span(self.runner.records()),
-                            replay: self.replay,
-                            live_t_s: self.runner.time_s(),
-                        };
-                        ui::timeline_ui(ui, view, &mut self.settings, &mut self.commands)
-                    })
-                    .inner;
                 let view = ui::PlotsView {
                     history: &self.runner.history,
                     previous: self
@@ -528,7 +540,7 @@ impl H4App {
                 if let Some(k) = path_scale {
                     self.settings.path_error_scale = k;
                 }
-                (rects, timeline)
+                rects
             })
             .inner
     }

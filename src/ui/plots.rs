@@ -216,8 +216,9 @@ pub fn plots_ui(
     (rects, picked_scale)
 }
 
-/// Cells shorter than this (points) put title and legend on one line.
-const ONE_LINE_BELOW: f32 = 150.0;
+/// Cells shorter than this (points) put title and legend on one line: a second header line
+/// would leave the chart itself under about 80 points (its axes take about 30 more).
+const ONE_LINE_BELOW: f32 = 165.0;
 
 /// Title, legend and chart of one time series plot over `window` (s); `follow` scrolls it
 /// with the run, `line_scale` thickens the lines, `cursor` marks an instant. Returns the chart's

@@ -32,6 +32,11 @@ pub fn timeline_ui(
     out: &mut Vec<Command>,
 ) -> TimelineRects {
     ui.horizontal(|ui| {
+        // As low as the status text beside it: the row is the window's bottom line, and on a
+        // short screen every point of height goes to the plots.
+        let spacing = ui.spacing_mut();
+        spacing.interact_size.y = 16.0;
+        spacing.button_padding.y = 0.0;
         let Some((first, last)) = view.span else {
             ui.weak("Timeline: play to record a run, then drag here to look back at it.");
             return TimelineRects {
