@@ -203,17 +203,23 @@ impl RunEntry {
         }
     }
 
-    fn is_valid(&self) -> bool {
+    /// The figures the table compares, in SI units: max motor error (rad), worst RMS motor
+    /// error (rad), max plate error (m), peak torque (N·m), time saturated (fraction), peak
+    /// speed (rad/s). Lower is better for each.
+    pub fn figures(&self) -> [f64; 6] {
         let m = &self.metrics;
-        let figures = [
+        [
             m.worst_joint_error_rad(),
             m.worst_rms_joint_error_rad(),
             m.worst_plate_error_m(),
             m.worst_torque_nm(),
             m.saturated_fraction,
             m.peak_speed_rad_s,
-        ];
-        figures.iter().all(|v| v.is_finite()) && self.settings.gains.validate().is_ok()
+        ]
+    }
+
+    fn is_valid(&self) -> bool {
+        self.figures().iter().all(|v| v.is_finite()) && self.settings.gains.validate().is_ok()
     }
 }
 
@@ -404,8 +410,9 @@ impl RunLibrary {
             "run,name,pinned,controller,kp_per_s,kd,kv_nm_per_rad_s,sample_period_s,cycle_time_s,law,corner_overlap,rotation_deg,payload_kg,model_knows_payload,computation_delay,saturation,cycles,max_joint_error_rad,rms_joint_error_rad,max_plate_error_m,peak_torque_nm,saturated_fraction,peak_speed_rad_s\n",
         );
         for e in &self.entries {
-            let (s, m) = (&e.settings, &e.metrics);
+            let s = &e.settings;
             let g = &s.gains;
+            let [max_e, rms_e, plate, torque, saturated, speed] = e.figures();
             let _ = writeln!(
                 out,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{:.4},{:.4},{:.4}",
@@ -426,12 +433,12 @@ impl RunLibrary {
                 u8::from(s.computation_delay),
                 u8::from(s.saturation),
                 e.cycles,
-                m.worst_joint_error_rad(),
-                m.worst_rms_joint_error_rad(),
-                m.worst_plate_error_m(),
-                m.worst_torque_nm(),
-                m.saturated_fraction,
-                m.peak_speed_rad_s,
+                max_e,
+                rms_e,
+                plate,
+                torque,
+                saturated,
+                speed,
             );
         }
         out

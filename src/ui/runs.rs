@@ -65,7 +65,7 @@ pub fn runs_ui(
 const GREEN: egui::Color32 = egui::Color32::from_rgb(110, 210, 120);
 
 fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>) {
-    let figures: Vec<[f64; 6]> = library.entries().map(|e| figures(&e.metrics)).collect();
+    let figures: Vec<[f64; 6]> = library.entries().map(shown_figures).collect();
     let best: [f64; 6] =
         core::array::from_fn(|k| figures.iter().map(|f| f[k]).fold(f64::INFINITY, f64::min));
     let mut renamed = None;
@@ -189,16 +189,13 @@ fn actions_ui(ui: &mut egui::Ui, e: &RunEntry, out: &mut Vec<Command>) {
     });
 }
 
-/// max |e| (mrad), worst RMS e (mrad), max plate error (mm), peak torque (N·m), time saturated
-/// (%), peak speed (rad/s): lower is better for each.
-fn figures(m: &h4_core::Metrics) -> [f64; 6] {
-    let finite = |v: f64| if v.is_finite() { v } else { f64::INFINITY };
-    [
-        finite(m.worst_joint_error_rad() * 1e3),
-        finite(m.worst_rms_joint_error_rad() * 1e3),
-        finite(m.worst_plate_error_m() * 1e3),
-        finite(m.worst_torque_nm()),
-        finite(m.saturated_fraction * 100.0),
-        finite(m.peak_speed_rad_s),
-    ]
+/// [`RunEntry::figures`] in the table's units: mrad, mrad, mm, N·m, %, rad/s (a figure that is
+/// not finite shows as the worst).
+fn shown_figures(e: &RunEntry) -> [f64; 6] {
+    const SCALE: [f64; 6] = [1e3, 1e3, 1e3, 1.0, 100.0, 1.0];
+    let mut f = e.figures();
+    for (v, k) in f.iter_mut().zip(SCALE) {
+        *v = if v.is_finite() { *v * k } else { f64::INFINITY };
+    }
+    f
 }
