@@ -4,7 +4,7 @@
 use egui_plot::PlotPoint;
 use h4_core::StepRecord;
 
-use crate::run_library::RunSignals;
+use crate::run_library::{four_digits, RunSignals};
 
 /// Motors, plate axes.
 pub const MOTORS: usize = 4;
@@ -244,12 +244,12 @@ impl History {
         let dt = (to - from) / n as f64;
         let at = |k: usize| from + (k as f64 + 0.5) * dt;
         let mut values: Vec<Vec<f32>> = series
-            .map(|s| (0..n).map(|k| s.nearest(at(k)) as f32).collect())
+            .map(|s| (0..n).map(|k| four_digits(s.nearest(at(k)))).collect())
             .collect();
         for axis in 0..2 {
             values.push(
                 (0..n)
-                    .map(|k| self.path.desired_at(at(k))[axis] as f32)
+                    .map(|k| four_digits(self.path.desired_at(at(k))[axis]))
                     .collect(),
             );
         }
@@ -349,7 +349,7 @@ mod tests {
         );
         // Sample 100 sits at 0.423 s: the joint error there is the history's nearest one.
         let t = 0.84 * 100.5 / SIGNAL_SAMPLES as f64;
-        let e1 = history.joint_error_mrad[0].nearest(t) as f32;
+        let e1 = four_digits(history.joint_error_mrad[0].nearest(t));
         assert_eq!(s.values[0][100], e1);
         // Unmagnified, the rebuilt path is the actual one: desired minus the plate error.
         let path = s.path_xz(1.0);

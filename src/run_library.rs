@@ -63,6 +63,16 @@ pub struct RunSignals {
     pub values: Vec<Vec<f32>>,
 }
 
+/// `v` to four significant digits: what a plot needs, and a short number in the stored JSON
+/// (the f32 nearest a four-digit decimal prints as that decimal).
+pub fn four_digits(v: f64) -> f32 {
+    if !v.is_finite() || v == 0.0 {
+        return if v.is_finite() { 0.0 } else { f32::NAN };
+    }
+    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+    ((v * scale).round() / scale) as f32
+}
+
 impl RunSignals {
     /// Whether these signals are within the bounds this app writes (stored data may not be).
     fn is_valid(&self) -> bool {
@@ -498,6 +508,17 @@ mod tests {
         lib.remove(first);
         assert!(lib.get(first).is_none());
         assert_eq!(lib.csv().lines().count(), 1 + MAX_UNPINNED);
+    }
+
+    #[test]
+    fn signals_keep_four_digits_and_print_short() {
+        assert_eq!(four_digits(0.512_345_6), 0.5123);
+        assert_eq!(four_digits(-1234.567), -1235.0);
+        assert_eq!(four_digits(3.0e-7), 3.0e-7);
+        assert_eq!(four_digits(0.0), 0.0);
+        assert!(four_digits(f64::NAN).is_nan());
+        let json = serde_json::to_string(&[four_digits(0.123_456_789), four_digits(14.98765)]);
+        assert_eq!(json.ok().as_deref(), Some("[0.1235,14.99]"));
     }
 
     #[test]
