@@ -216,9 +216,10 @@ pub fn plots_ui(
     (rects, picked_scale)
 }
 
-/// Cells shorter than this (points) put title and legend on one line: a second header line
-/// would leave the chart itself under about 80 points (its axes take about 30 more).
-const ONE_LINE_BELOW: f32 = 165.0;
+/// Cells shorter than this (points) put title and legend on one line. (At 165, 1280×800 put
+/// them on one line, its charts grew from 77 to 95 points, and the app's frame took 4.4 ms
+/// instead of 3.8 playing at speed 1, one measurement each: BENCHMARKS.md.)
+const ONE_LINE_BELOW: f32 = 150.0;
 
 /// Title, legend and chart of one time series plot over `window` (s); `follow` scrolls it
 /// with the run, `line_scale` thickens the lines, `cursor` marks an instant. Returns the chart's
