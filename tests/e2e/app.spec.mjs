@@ -14,8 +14,10 @@
 //
 // Steps: the page loads with WebGL2; the first frame is not blank; the app reports its UI
 // (protocol below, every widget the steps use, a non-blank 3D view); Play advances simulated
-// time, fills the plots and moves the plate; Pause stops time; Reset goes back to t = 0 at the
-// cycle's start; dragging the target (Adept cycle → follow-target) brings the plate to the
+// time, fills the plots and moves the plate; Pause stops time; clicking the timeline at two
+// places shows the recorded robot at two instants (the plate and arms move, the live clock
+// stays) and the desired ghost changes the 3D view; the runs table has the same runs after a
+// page reload; Reset goes back to t = 0 at the cycle's start; dragging the target (Adept cycle → follow-target) brings the plate to the
 // target; in kinematic mode (a second page, `#v=1&mode=kinematic`) the plate sits on the dragged
 // target, and a target dragged out of the workspace is refused (the plate stays behind — the
 // same distance check that passes above fails here, so it can fail); on a third page the
@@ -67,6 +69,8 @@
 //       "target_panel": [x, y, w, h], // the left panel's Target section, heading to last line
 //       "plot_joint_error": [x, y, w, h], // each plot drawn, as plot_<name>: joint_error,
 //                                     //   plate_error, torque, speed, path_xz
+//       "timeline": [x, y, w, h],     // dynamic modes, once something is recorded: its slider
+//       "ghost_toggle": [x, y, w, h], // dynamic modes: the "Desired ghost" checkbox
 //     },
 //     "presentation": false,          // presentation mode on
 //     "screen": [w, h],               // the window in egui points
@@ -76,6 +80,12 @@
 //     "theta": [t1, t2, t3, t4],      // the motor angles drawn (rad)
 //     "target_error": false,          // the target is refused
 //     "workspace_outline": 0,         // segments of the workspace outline drawn (0: not shown)
+//     "desired_ghost": false,         // the desired ghost is drawn
+//     "runs": 1,                      // runs in the runs table
+//     "replay_t_s": 0.23,             // the recorded instant shown; absent while live
+//     "gain_map": {"done": 40, "total": 100, "wall_s": 8.9}, // absent without a map; wall_s
+//                                     //   once its last cell is done
+//     "frame_cpu_ms": 2.9,            // the app's own CPU time per frame; absent until timed
 //   }
 //
 // A number that is not finite is written as null, and any null or NaN fails the run. Unknown
