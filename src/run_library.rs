@@ -240,12 +240,20 @@ pub struct RunLibrary {
     next_id: u64,
     /// Counts the changes, so the app knows when to store the library again.
     #[serde(skip)]
-    revision: u64,
+    revision: Revision,
+}
+
+/// How often the library changed: by the user or a new run (`edits`), and by a run's metrics
+/// being refreshed at the end of another cycle (`refreshes`, every cycle while playing).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Revision {
+    pub edits: u64,
+    pub refreshes: u64,
 }
 
 impl RunLibrary {
-    /// Changes so far (any change makes it grow).
-    pub fn revision(&self) -> u64 {
+    /// Changes so far.
+    pub fn revision(&self) -> Revision {
         self.revision
     }
 
@@ -266,13 +274,14 @@ impl RunLibrary {
         cycles: u64,
         signals: Option<RunSignals>,
     ) {
-        self.revision += 1;
         if let Some(last) = self.entries.back_mut().filter(|e| e.settings == settings) {
+            self.revision.refreshes += 1;
             last.metrics = *metrics;
             last.cycles = cycles;
             last.signals = signals.or(last.signals.take());
             return;
         }
+        self.revision.edits += 1;
         self.next_id += 1;
         self.entries.push_back(RunEntry {
             id: self.next_id,
@@ -293,7 +302,7 @@ impl RunLibrary {
 
     /// Pins or unpins run `id`; refused (false) when [`MAX_PINNED`] are pinned already.
     pub fn toggle_pin(&mut self, id: u64) -> bool {
-        self.revision += 1;
+        self.revision.edits += 1;
         let pinned = self.entries.iter().filter(|e| e.pinned).count();
         match self.entries.iter_mut().find(|e| e.id == id) {
             Some(e) if e.pinned || pinned < MAX_PINNED => {
@@ -305,13 +314,13 @@ impl RunLibrary {
     }
 
     pub fn remove(&mut self, id: u64) {
-        self.revision += 1;
+        self.revision.edits += 1;
         self.entries.retain(|e| e.id != id);
     }
 
     /// Names run `id` (cut to [`MAX_NAME_CHARS`]).
     pub fn rename(&mut self, id: u64, name: &str) {
-        self.revision += 1;
+        self.revision.edits += 1;
         if let Some(e) = self.entries.iter_mut().find(|e| e.id == id) {
             e.name = name.chars().take(MAX_NAME_CHARS).collect();
         }
@@ -320,7 +329,7 @@ impl RunLibrary {
     /// Overlays run `id` on the plots in a colour no other overlaid run has, or takes it off.
     /// Refused (false) when [`MAX_OVERLAID`] are overlaid already or the run kept no signals.
     pub fn toggle_overlay(&mut self, id: u64) -> bool {
-        self.revision += 1;
+        self.revision.edits += 1;
         let used: Vec<u8> = self.entries.iter().filter_map(|e| e.overlay).collect();
         let free = (0..MAX_OVERLAID as u8).find(|c| !used.contains(c));
         match self.entries.iter_mut().find(|e| e.id == id) {
@@ -406,7 +415,7 @@ impl RunLibrary {
         Self {
             entries: kept.into(),
             next_id,
-            revision: 0,
+            revision: Revision::default(),
         }
     }
 
