@@ -30,7 +30,7 @@ pub fn runs_ui(
     out: &mut Vec<Command>,
 ) {
     // As wide as the screen allows: the table has many columns.
-    let width = (ctx.content_rect().width() - 40.0).clamp(320.0, 1400.0);
+    let width = (ctx.content_rect().width() - 16.0).clamp(320.0, 1400.0);
     egui::Window::new("Runs")
         .open(open)
         .collapsible(false)
@@ -115,10 +115,10 @@ fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>)
                 let mut name = e.name.clone();
                 let edit = egui::TextEdit::singleline(&mut name)
                     .hint_text("name it")
-                    .desired_width(110.0)
+                    .desired_width(84.0)
                     .char_limit(crate::run_library::MAX_NAME_CHARS);
                 if ui
-                    .add_sized([110.0, ui.spacing().interact_size.y], edit)
+                    .add_sized([84.0, ui.spacing().interact_size.y], edit)
                     .on_hover_text("A name for this run, shown in the plots' legend")
                     .changed()
                 {
