@@ -6,6 +6,21 @@ use h4_core::StepRecord;
 
 use crate::run_library::{four_digits, RunSignals};
 
+/// Index of the item nearest in time to `t` (items in time order; the earlier on a tie, the
+/// first when `t` is not a number), if there are any.
+pub(crate) fn nearest_index<T>(items: &[T], t: f64, time: impl Fn(&T) -> f64) -> Option<usize> {
+    let after = items.partition_point(|item| time(item) < t);
+    [after.checked_sub(1), Some(after)]
+        .into_iter()
+        .flatten()
+        .filter(|&k| k < items.len())
+        .min_by(|&a, &b| {
+            (time(&items[a]) - t)
+                .abs()
+                .total_cmp(&(time(&items[b]) - t).abs())
+        })
+}
+
 /// Motors, plate axes.
 pub const MOTORS: usize = 4;
 pub const AXES: usize = 3;
@@ -37,14 +52,7 @@ impl Series {
 
     /// The value of the point nearest `x` (0 when empty).
     fn nearest(&self, x: f64) -> f64 {
-        let after = self.points.partition_point(|p| p.x < x);
-        let before = after.checked_sub(1).and_then(|i| self.points.get(i));
-        match (before, self.points.get(after)) {
-            (Some(a), Some(b)) if (x - a.x) <= (b.x - x) => a.y,
-            (_, Some(b)) => b.y,
-            (Some(a), None) => a.y,
-            (None, None) => 0.0,
-        }
+        nearest_index(&self.points, x, |p| p.x).map_or(0.0, |k| self.points[k].y)
     }
 
     /// The points in [from_x, to_x] reduced to at most two per column of `columns` equal
@@ -138,16 +146,7 @@ impl PathTrace {
 
     /// Index of the sample nearest `t_s`.
     fn nearest(&self, t_s: f64) -> Option<usize> {
-        let after = self.t_s.partition_point(|t| *t < t_s);
-        [after.checked_sub(1), Some(after)]
-            .into_iter()
-            .flatten()
-            .filter(|&k| k < self.t_s.len())
-            .min_by(|&a, &b| {
-                (self.t_s[a] - t_s)
-                    .abs()
-                    .total_cmp(&(self.t_s[b] - t_s).abs())
-            })
+        nearest_index(&self.t_s, t_s, |t| *t)
     }
 
     /// The desired and magnified actual points of the sample nearest `t_s`.

@@ -44,13 +44,7 @@ pub fn span(records: &[StepRecord]) -> Option<(f64, f64)> {
 
 /// The record nearest `t_s` (records are in time order).
 pub fn record_at(records: &[StepRecord], t_s: f64) -> Option<&StepRecord> {
-    let after = records.partition_point(|r| r.t_s < t_s);
-    let candidates = [after.checked_sub(1), Some(after)];
-    candidates
-        .into_iter()
-        .flatten()
-        .filter_map(|i| records.get(i))
-        .min_by(|a, b| (a.t_s - t_s).abs().total_cmp(&(b.t_s - t_s).abs()))
+    crate::history::nearest_index(records, t_s, |r| r.t_s).map(|k| &records[k])
 }
 
 /// The robot to draw for a record: the actual one with its error magnified `scale` times

@@ -20,6 +20,17 @@ fn core_theta_at(t_s: f64) -> glam::DVec4 {
     theta.expect("a record at that instant")
 }
 
+/// Presses Play and runs frames (0.25 s of wall time each here) until `t_s` is simulated.
+fn play_until(h: &mut egui_kittest::Harness<'static, H4App>, t_s: f64) {
+    h.get_by_label("Play").click();
+    let mut frames = 0;
+    while h.state().sim_time_s() < t_s {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 10_000, "stuck at t = {}", h.state().sim_time_s());
+    }
+}
+
 #[test]
 fn replay_draws_the_recorded_robot_and_live_brings_the_run_back() {
     let settings = Settings {
@@ -29,11 +40,8 @@ fn replay_draws_the_recorded_robot_and_live_brings_the_run_back() {
     let mut h = support::harness(H4App::headless(settings));
     h.run_steps(1);
     h.get_by_label_contains("Timeline: play to record");
-    h.get_by_label("Play").click();
-    // Less than one cycle (each frame is 0.25 s of wall time here).
-    while h.state().sim_time_s() < 0.6 {
-        h.run_steps(1);
-    }
+    // Less than one cycle.
+    play_until(&mut h, 0.6);
     h.get_by_label("Pause").click();
     h.run_steps(1);
     let live = h.state().drawn_theta().unwrap();
@@ -82,11 +90,8 @@ fn the_runs_library_survives_a_reload() {
         ..Settings::default()
     };
     let mut h = support::harness(H4App::headless(settings));
-    h.get_by_label("Play").click();
-    // One complete 0.84 s cycle (frames are 0.25 s of wall time here).
-    while h.state().sim_time_s() < 0.9 {
-        h.run_steps(1);
-    }
+    // One complete 0.84 s cycle.
+    play_until(&mut h, 0.9);
     h.get_by_label("Pause").click();
     h.run_steps(2);
     assert_eq!(h.state().run_titles(), ["#1"]);
@@ -111,10 +116,7 @@ fn the_runs_library_survives_a_reload() {
     assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
     h.get_by_label("— #1 paper gains");
     // The same setting played again updates its row, which keeps its name.
-    h.get_by_label("Play").click();
-    while h.state().sim_time_s() < 0.9 {
-        h.run_steps(1);
-    }
+    play_until(&mut h, 0.9);
     h.run_steps(1);
     assert_eq!(h.state().run_titles(), ["#1 paper gains"]);
 }
