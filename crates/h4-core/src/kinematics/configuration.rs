@@ -104,6 +104,16 @@ impl ArmPoints {
     }
 }
 
+/// Joint offsets r_k(α + δ), turned from r_k(α) about z_b by δ; None when |δ| exceeds
+/// [`TURN_SERIES_MAX_RAD`].
+fn turned_offsets(offsets: &[DVec3; 2], delta: f64) -> Option<[DVec3; 2]> {
+    if delta.abs() > TURN_SERIES_MAX_RAD {
+        return None;
+    }
+    let (s, c) = small_sin_cos(delta);
+    Some(offsets.map(|r| DVec3::new(c * r.x - s * r.y, s * r.x + c * r.y, r.z)))
+}
+
 /// sin δ and cos δ by their Taylor series to δ⁹ and δ⁸ (|δ| ≤ 0.05: truncation below 3e-20).
 fn small_sin_cos(d: f64) -> (f64, f64) {
     let d2 = d * d;
@@ -120,6 +130,25 @@ impl Robot {
             pose,
             self.joint_offsets(pose.alpha_rad),
         )
+    }
+
+    /// The configuration at (θ, X) near `nearby`: its arms and joint offsets turned by the
+    /// small changes of θ and α (no sin or cos), evaluated afresh when a change is large.
+    pub(crate) fn configuration_turned_from(
+        &self,
+        nearby: &Configuration,
+        theta: DVec4,
+        pose: &PlatePose,
+    ) -> Configuration {
+        let arms = ArmPoints::of(nearby)
+            .turned(self, theta)
+            .unwrap_or_else(|| self.arm_points(theta));
+        let offsets = turned_offsets(
+            &nearby.joint_offsets,
+            pose.alpha_rad - nearby.pose.alpha_rad,
+        )
+        .unwrap_or_else(|| self.joint_offsets(pose.alpha_rad));
+        self.configuration_from_arms(&arms, pose, offsets)
     }
 
     /// Elbows, arm vectors and their θ-derivatives: B_i = A_i + L(cos θ_i x_ai − sin θ_i z_b).

@@ -116,22 +116,6 @@ impl Robot {
         self.chord_solve(&self.arm_points(theta), guess, nearby, settings)
     }
 
-    /// [`Robot::forward_configuration_near`] for an integration stage: the arms are turned from
-    /// `nearby`'s by the small change of θ instead of evaluating sin θ and cos θ again
-    /// ([`ArmPoints::turned`]), when that change is small.
-    pub(crate) fn forward_configuration_stage(
-        &self,
-        theta: DVec4,
-        guess: &PlatePose,
-        nearby: &Configuration,
-        settings: &FkSettings,
-    ) -> Result<Configuration, FkError> {
-        let arms = ArmPoints::of(nearby)
-            .turned(self, theta)
-            .unwrap_or_else(|| self.arm_points(theta));
-        self.chord_solve(&arms, guess, nearby, settings)
-    }
-
     /// Chord iterations from `guess` with `nearby`'s A⁻¹, then full Newton if they fall short.
     fn chord_solve(
         &self,

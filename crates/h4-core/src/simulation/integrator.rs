@@ -48,17 +48,16 @@ pub enum StepFailure {
     Plant(#[from] PlantError),
 }
 
-/// The closed configuration at an RK4 stage.
-fn solve_stage(
+/// The configuration at an RK4 stage (θ, X), not closed: X is integrated with θ (Ẋ = Jθ̇),
+/// so it leaves the closure (eq. 1) only by the method's truncation error, and the step's end
+/// is closed again. The arms and joint offsets are turned from `nearby`'s.
+fn stage_configuration(
     robot: &Robot,
     theta: DVec4,
-    guess: &PlatePose,
+    pose: &PlatePose,
     nearby: &Configuration,
-    fk: &FkSettings,
-) -> Result<Configuration, StepFailure> {
-    robot
-        .forward_configuration_stage(theta, guess, nearby, fk)
-        .map_err(StepFailure::ForwardKinematics)
+) -> Configuration {
+    robot.configuration_turned_from(nearby, theta, pose)
 }
 
 /// θ̈, the pose and the plate twist at a closed configuration; `torque` gives τ from (θ, θ̇).
@@ -116,20 +115,24 @@ pub(crate) fn integrate_from(
             (q0 + w * dt_s, w, predict(&p1, x1, dt_s), start)
         }
         Integrator::Rk4 => {
+            // RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇: the closure is invariant under this flow,
+            // so the stages need no forward kinematics.
             let h2 = 0.5 * dt_s;
-            let c2 = solve_stage(robot, q0 + w0 * h2, &predict(&p1, x1, h2), start, &fk)?;
-            let (a2, p2, x2) = acceleration(plant, &c2, w0 + a1 * h2, &mut torque)?;
+            let x0 = p1.to_vec4();
+            let at = |x: DVec4| PlatePose::from_vec4(x);
             let w2 = w0 + a1 * h2;
-            let c3 = solve_stage(robot, q0 + w2 * h2, &p2, &c2, &fk)?;
-            let (a3, p3, _) = acceleration(plant, &c3, w0 + a2 * h2, &mut torque)?;
+            let c2 = stage_configuration(robot, q0 + w0 * h2, &at(x0 + x1 * h2), start);
+            let (a2, _, x2) = acceleration(plant, &c2, w2, &mut torque)?;
             let w3 = w0 + a2 * h2;
-            c4 = solve_stage(robot, q0 + w3 * dt_s, &predict(&p3, x2, h2), &c3, &fk)?;
-            let (a4, p4, _) = acceleration(plant, &c4, w0 + a3 * dt_s, &mut torque)?;
+            let c3 = stage_configuration(robot, q0 + w2 * h2, &at(x0 + x2 * h2), &c2);
+            let (a3, _, x3) = acceleration(plant, &c3, w3, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
+            c4 = stage_configuration(robot, q0 + w3 * dt_s, &at(x0 + x3 * dt_s), &c3);
+            let (a4, _, x4) = acceleration(plant, &c4, w4, &mut torque)?;
             let theta = q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0);
             let theta_dot = w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0);
-            // The 4th stage sits at nearly the step's end: the best guess for the final solve.
-            (theta, theta_dot, p4, &c4)
+            let pose = at(x0 + (x1 + 2.0 * x2 + 2.0 * x3 + x4) * (dt_s / 6.0));
+            (theta, theta_dot, pose, &c4)
         }
     };
     // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
