@@ -151,13 +151,28 @@ impl Plant {
         let j = motion.jacobian;
         let jt = j.transpose();
         let g = DVec3::new(0.0, 0.0, -self.gravity);
+        let masses = self.joint_masses(&cfg.leg_joint);
         let plate_side = plate_mass_matrix(
             &cfg.joint_offsets,
-            self.joint_masses(&cfg.leg_joint),
+            masses,
             self.plate_mass,
             self.plate_inertia,
         );
-        let mut m = jt * plate_side * j;
+        let mut m = jt * (plate_side * j);
+        // At the elbows: the rotor and the rods' elbow mass on the diagonal and, for distributed
+        // rods, the cross terms Σ_i m_bc(q_i e_iᵀ + e_i q_iᵀ), q_i = (T_kJ)ᵀ ∂B_i/∂θ_i: C + Cᵀ
+        // for the matrix C whose columns are the q_i.
+        let tangents = &cfg.elbow_tangents;
+        m += linalg::diag(DVec4::from_array(
+            tangents.map(|t| self.rotor_inertia + self.m_bb * t.length_squared()),
+        ));
+        if self.m_bc != 0.0 {
+            let arm_side = DMat4::from_cols_array_2d(&std::array::from_fn(|i| {
+                joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]).to_array()
+            }));
+            let c = jt * arm_side * self.m_bc;
+            m += c + c.transpose();
+        }
         // Bias acceleration of D_k (θ̈ = 0): T_k·J̇θ̇ − α̇²r_k.
         let alpha_dot = motion.twist.w;
         let joint_acc = cfg
@@ -170,7 +185,6 @@ impl Plant {
             self.plate_mass * (motion.twist_rate_bias.z - g.z),
             self.plate_inertia * motion.twist_rate_bias.w,
         );
-        let masses = self.joint_masses(&cfg.leg_joint);
         for k in 0..2 {
             // Lateral bar and plate-side rod mass: inertia; plate-side rod weight: gravity.
             let weight = self.lateral_mass + 2.0 * self.end_weight;
@@ -185,14 +199,7 @@ impl Plant {
             let td = motion.theta_dot[i];
             // Elbow bias acceleration θ̇²·∂²B/∂θ² = −θ̇²(B − A), perpendicular to the tangent.
             let elbow_acc = -td * td * cfg.arms[i];
-            m.col_mut(i)[i] += self.rotor_inertia + self.m_bb * tangent.length_squared();
             if self.m_bc != 0.0 {
-                // Cross terms m_bc(e_i q_iᵀ + q_i e_iᵀ), q_i = (T_kJ)ᵀ ∂B_i/∂θ_i.
-                let q = jt * joint_map_transpose(r, tangent) * self.m_bc;
-                *m.col_mut(i) += q;
-                for c in 0..4 {
-                    m.col_mut(c)[i] += q[c];
-                }
                 joint_bias[i] += self.m_bc * tangent.dot(joint_acc[k]);
                 w += joint_map_transpose(r, self.m_bc * elbow_acc);
             }

@@ -281,17 +281,22 @@ impl Configuration {
     /// The velocity-product term c of the differentiated closure, A·Ẍ = B·θ̈ + c:
     /// c_i = θ̇_i² s_i·∂²B_i/∂θ_i² + α̇² s_i·r_k − |Ċ_i − Ḃ_i|².
     pub fn acceleration_bias(&self, theta_dot: DVec4, twist: DVec4) -> DVec4 {
-        let velocity = twist.truncate();
         let alpha_dot = twist.w;
-        DVec4::from_array(std::array::from_fn(|i| {
-            let r = self.joint_offsets[self.leg_joint[i]];
-            let s = self.rods[i];
-            let v_c = velocity + alpha_dot * DVec3::new(-r.y, r.x, 0.0);
-            let v_b = theta_dot[i] * self.elbow_tangents[i];
-            let rel = v_c - v_b;
-            -theta_dot[i] * theta_dot[i] * s.dot(self.arms[i]) + alpha_dot * alpha_dot * s.dot(r)
-                - rel.length_squared()
-        }))
+        // Ċ_i = Ḋ_k: C_i sits at a fixed offset from the joint D_k its leg hangs on.
+        let joint_velocity = self
+            .joint_offsets
+            .map(|r| twist.truncate() + alpha_dot * DVec3::new(-r.y, r.x, 0.0));
+        let theta_dot = theta_dot.to_array();
+        let mut c = [0.0; 4];
+        for i in 0..4 {
+            let k = self.leg_joint[i];
+            let (s, td) = (self.rods[i], theta_dot[i]);
+            let rel = joint_velocity[k] - td * self.elbow_tangents[i];
+            c[i] = -td * td * s.dot(self.arms[i])
+                + alpha_dot * alpha_dot * s.dot(self.joint_offsets[k])
+                - rel.length_squared();
+        }
+        DVec4::from_array(c)
     }
 
     /// J̇θ̇ = A⁻¹c: the plate acceleration when θ̈ = 0.
