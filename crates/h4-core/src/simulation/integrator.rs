@@ -92,6 +92,62 @@ pub fn integrate_step(
     integrate_from(robot, plant, state, &start, dt_s, integrator, torque).map(|(s, _)| s)
 }
 
+/// The state at a step's end before X is closed again on θ, with the configuration to close it
+/// from (RK4's last stage, or the step's start for Euler).
+struct Unclosed {
+    theta: DVec4,
+    theta_dot: DVec4,
+    pose: PlatePose,
+    nearby: Configuration,
+}
+
+/// One step of `integrator` from the closed configuration `start` of `state`, X not closed.
+fn unclosed_end(
+    robot: &Robot,
+    plant: &Plant,
+    state: &PlantState,
+    start: &Configuration,
+    dt_s: f64,
+    integrator: Integrator,
+    mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
+) -> Result<Unclosed, StepFailure> {
+    let (q0, w0) = (state.theta, state.theta_dot);
+    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
+    let x0 = p1.to_vec4();
+    let at = |x: DVec4| PlatePose::from_vec4(x);
+    match integrator {
+        Integrator::SemiImplicitEuler => {
+            let w = w0 + a1 * dt_s;
+            Ok(Unclosed {
+                theta: q0 + w * dt_s,
+                theta_dot: w,
+                pose: at(x0 + x1 * dt_s),
+                nearby: *start,
+            })
+        }
+        Integrator::Rk4 => {
+            // RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇: the closure is invariant under this flow,
+            // so the stages need no forward kinematics.
+            let h2 = 0.5 * dt_s;
+            let w2 = w0 + a1 * h2;
+            let c2 = stage_configuration(robot, q0 + w0 * h2, &at(x0 + x1 * h2), start);
+            let (a2, _, x2) = acceleration(plant, &c2, w2, &mut torque)?;
+            let w3 = w0 + a2 * h2;
+            let c3 = stage_configuration(robot, q0 + w2 * h2, &at(x0 + x2 * h2), &c2);
+            let (a3, _, x3) = acceleration(plant, &c3, w3, &mut torque)?;
+            let w4 = w0 + a3 * dt_s;
+            let c4 = stage_configuration(robot, q0 + w3 * dt_s, &at(x0 + x3 * dt_s), &c3);
+            let (a4, _, x4) = acceleration(plant, &c4, w4, &mut torque)?;
+            Ok(Unclosed {
+                theta: q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0),
+                theta_dot: w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0),
+                pose: at(x0 + (x1 + 2.0 * x2 + 2.0 * x3 + x4) * (dt_s / 6.0)),
+                nearby: c4,
+            })
+        }
+    }
+}
+
 /// [`integrate_step`] from an already closed configuration of `state`; also returns the closed
 /// configuration at the end of the step, to start the next one.
 pub(crate) fn integrate_from(
@@ -101,48 +157,73 @@ pub(crate) fn integrate_from(
     start: &Configuration,
     dt_s: f64,
     integrator: Integrator,
-    mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
+    torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<(PlantState, Configuration), StepFailure> {
-    let fk = FkSettings::default();
-    let predict =
-        |pose: &PlatePose, twist: DVec4, h: f64| PlatePose::from_vec4(pose.to_vec4() + twist * h);
-    let (q0, w0) = (state.theta, state.theta_dot);
-    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
-    let c4;
-    let (theta, theta_dot, guess, nearby) = match integrator {
-        Integrator::SemiImplicitEuler => {
-            let w = w0 + a1 * dt_s;
-            (q0 + w * dt_s, w, predict(&p1, x1, dt_s), start)
-        }
-        Integrator::Rk4 => {
-            // RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇: the closure is invariant under this flow,
-            // so the stages need no forward kinematics.
-            let h2 = 0.5 * dt_s;
-            let x0 = p1.to_vec4();
-            let at = |x: DVec4| PlatePose::from_vec4(x);
-            let w2 = w0 + a1 * h2;
-            let c2 = stage_configuration(robot, q0 + w0 * h2, &at(x0 + x1 * h2), start);
-            let (a2, _, x2) = acceleration(plant, &c2, w2, &mut torque)?;
-            let w3 = w0 + a2 * h2;
-            let c3 = stage_configuration(robot, q0 + w2 * h2, &at(x0 + x2 * h2), &c2);
-            let (a3, _, x3) = acceleration(plant, &c3, w3, &mut torque)?;
-            let w4 = w0 + a3 * dt_s;
-            c4 = stage_configuration(robot, q0 + w3 * dt_s, &at(x0 + x3 * dt_s), &c3);
-            let (a4, _, x4) = acceleration(plant, &c4, w4, &mut torque)?;
-            let theta = q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0);
-            let theta_dot = w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0);
-            let pose = at(x0 + (x1 + 2.0 * x2 + 2.0 * x3 + x4) * (dt_s / 6.0));
-            (theta, theta_dot, pose, &c4)
-        }
-    };
+    let end = unclosed_end(robot, plant, state, start, dt_s, integrator, torque)?;
     // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
-    let end = robot
-        .forward_configuration_near(theta, &guess, nearby, &fk)
+    let closed = robot
+        .forward_configuration_near(end.theta, &end.pose, &end.nearby, &FkSettings::default())
         .map_err(StepFailure::ForwardKinematics)?;
     let next = PlantState {
-        theta,
-        theta_dot,
-        pose: end.pose,
+        theta: end.theta,
+        theta_dot: end.theta_dot,
+        pose: closed.pose,
     };
-    Ok((next, end))
+    Ok((next, closed))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Params, PlantOptions, WorkingMode};
+    use glam::DVec3;
+
+    /// RK4's X, integrated with θ through Ẋ = Jθ̇, ends a step of a fast motion on the closure
+    /// of eq. 1 to RK4's local error, O(h⁵): the distance to the pose forward kinematics closes
+    /// on the step's θ is 7.7e-12 m at h = 1 ms and shrinks about 32× when h is halved. Measured
+    /// on wrong schemes: the last stage placed from the second stage's twist, 2.1e-10 m; X
+    /// stepped by Euler (X + Ẋ·h), 1.3e-4 m.
+    #[test]
+    fn rk4_ends_a_step_on_the_closure() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let plant = Plant::new(robot.params(), PlantOptions::default());
+        let pose = PlatePose::new(DVec3::new(0.08, -0.05, -0.5), 0.3);
+        let theta = robot
+            .inverse_kinematics(&pose, WorkingMode::ELBOW_OUT)
+            .unwrap();
+        let start = robot.configuration(theta, &pose);
+        let state = PlantState {
+            theta,
+            theta_dot: DVec4::new(4.0, -3.0, 2.0, 3.5),
+            pose,
+        };
+        let torque = |_: DVec4, theta_dot: DVec4| DVec4::splat(2.0) - 0.5 * theta_dot;
+        let distance = |integrator, dt_s| {
+            let end =
+                unclosed_end(&robot, &plant, &state, &start, dt_s, integrator, torque).unwrap();
+            let closed = robot
+                .forward_configuration_near(
+                    end.theta,
+                    &end.pose,
+                    &end.nearby,
+                    &FkSettings::default(),
+                )
+                .unwrap();
+            (end.pose.to_vec4() - closed.pose.to_vec4())
+                .abs()
+                .max_element()
+        };
+        let (full, half) = (
+            distance(Integrator::Rk4, 1e-3),
+            distance(Integrator::Rk4, 5e-4),
+        );
+        eprintln!("RK4: {full:e} m at 1 ms, {half:e} m at 0.5 ms");
+        assert!(full < 3e-11, "RK4's X is {full:e} m off the closure");
+        assert!(full / half > 20.0, "halving h: {full:e} → {half:e} m");
+        let euler = distance(Integrator::SemiImplicitEuler, 1e-3);
+        assert!(
+            euler > 1e-7,
+            "Euler's X is only {euler:e} m off the closure"
+        );
+    }
 }
