@@ -3,9 +3,10 @@
 //! The UI renders it; nothing here knows egui.
 //!
 //! Equation numbers are the paper's (Choi et al., ICRA 2003); the model behind them is
-//! `shared/design/h4-model.md`. Texts keep to the glyphs of egui's default fonts (a test checks
-//! every character): so dX/dt and dθ/dt rather than dotted letters, `A^-1` and `J^T` rather than
-//! superscripts, and ω = dθ/dt for a motor speed (θ with a dot in the paper), as in the plots.
+//! `shared/design/h4-model.md`. Texts keep to the glyphs of the app's fonts, subsets of egui's
+//! default fonts (`fonts.rs`; a test checks every character): so dX/dt and dθ/dt rather than
+//! dotted letters, `A^-1` and `J^T` rather than superscripts, and ω = dθ/dt for a motor speed
+//! (θ with a dot in the paper), as in the plots.
 
 /// Every control a user can touch, one variant per control (a group of alike widgets, such as
 /// the four legs' working-mode buttons or the plot checkboxes, shares one variant).
@@ -630,7 +631,8 @@ mod tests {
     use super::*;
     use h4_core::{Gains, PAPER_SCENARIOS};
 
-    /// Every text of this module, named for a failure message.
+    /// Every text of this module and the core's model limits (the help shows them), named for a
+    /// failure message.
     fn all_texts() -> Vec<(String, &'static str)> {
         let mut texts = vec![("MODEL_LIMITS_INTRO".to_owned(), MODEL_LIMITS_INTRO)];
         for c in Control::ALL {
@@ -644,6 +646,13 @@ mod tests {
             texts.push((format!("GLOSSARY {:?}.name", t.name), t.name));
             texts.push((format!("GLOSSARY {:?}.meaning", t.name), t.meaning));
         }
+        for l in &h4_core::MODEL_LIMITS {
+            texts.push((format!("MODEL_LIMITS {:?}.title", l.title), l.title));
+            texts.push((
+                format!("MODEL_LIMITS {:?}.explanation", l.title),
+                l.explanation,
+            ));
+        }
         for s in ABOUT_H4 {
             texts.push((format!("section {:?}.title", s.title), s.title));
             texts.push((format!("section {:?}.body", s.title), s.body));
@@ -654,7 +663,7 @@ mod tests {
         texts
     }
 
-    /// Characters of `text` that egui's default fonts of `family` cannot draw.
+    /// Characters of `text` that the app's fonts of `family` cannot draw.
     fn missing_glyphs(ctx: &egui::Context, family: &egui::FontFamily, text: &str) -> Vec<char> {
         let font = egui::FontId::new(14.0, family.clone());
         ctx.fonts_mut(|fonts| {
@@ -664,9 +673,11 @@ mod tests {
         })
     }
 
-    /// A context with egui's default fonts loaded (they load in the first pass).
+    /// A context with the app's fonts loaded, installed as the app installs them (they load in
+    /// the first pass). egui itself bundles none here (no `default_fonts`, Cargo.toml).
     fn context_with_fonts() -> egui::Context {
         let ctx = egui::Context::default();
+        crate::fonts::install(&ctx);
         ctx.run_ui(egui::RawInput::default(), |_| {})
             .drop_without_applying_deltas();
         ctx
@@ -675,12 +686,13 @@ mod tests {
     /// Every text in the proportional font; the equations also in the monospace one (the help
     /// window may draw them in either).
     #[test]
-    fn every_character_has_a_glyph_in_the_default_fonts() {
+    fn every_character_has_a_glyph_in_the_app_fonts() {
         let ctx = context_with_fonts();
         let proportional = egui::FontFamily::Proportional;
         let monospace = egui::FontFamily::Monospace;
-        // Known gaps of egui's default fonts: the check must see them, or it checks nothing.
-        // (Hack, the monospace font, has ⁻, → and the triangles; Ubuntu-Light has none.)
+        // Known gaps: the check must see them, or it checks nothing. Egui's full fonts lack
+        // these too (Hack, the monospace font, has ⁻, → and the triangles; Ubuntu-Light has
+        // none of them).
         for c in ['\u{307}', 'ᵀ', '⁻', '→', '✓', '◀', '▶', 'Ẋ'] {
             let missing = missing_glyphs(&ctx, &proportional, &c.to_string());
             assert_eq!(missing, [c], "{c:?} drawn in the proportional font?");
@@ -688,6 +700,15 @@ mod tests {
         for c in ['\u{307}', 'ᵀ', '✓', 'Ẋ'] {
             let missing = missing_glyphs(&ctx, &monospace, &c.to_string());
             assert_eq!(missing, [c], "{c:?} drawn in the monospace font?");
+        }
+        // What the subsets dropped (both full fonts have Cyrillic and Latin Extended-B): the
+        // app's fonts are installed here, not egui's. Cyrillic Zhe and s with comma below, as
+        // escapes: scripts/subset-fonts.py keeps every character written in the sources.
+        for c in ['\u{416}', '\u{219}'] {
+            for family in [&proportional, &monospace] {
+                let missing = missing_glyphs(&ctx, family, &c.to_string());
+                assert_eq!(missing, [c], "{c:?} drawn in {family:?}: the full fonts?");
+            }
         }
         let mut texts: Vec<_> = all_texts()
             .into_iter()

@@ -9,6 +9,7 @@ mod command;
 mod e2e;
 mod error;
 mod export;
+pub mod fonts;
 mod frame_clock;
 mod gain_map;
 mod help;

@@ -98,6 +98,8 @@ const FORCE_ELLIPSOID_SCALE: f64 = 0.02;
 impl H4App {
     /// Called once by eframe before the first frame.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Self {
+        // egui's default fonts are not built in (Cargo.toml): the app's subsets of them.
+        crate::fonts::install(&cc.egui_ctx);
         // Dark panels frame the dark 3D view better than the light default.
         cc.egui_ctx.set_theme(egui::Theme::Dark);
         // The app owns the zoom (text size, presentation, screen size; see `apply_zoom`) and

@@ -7,6 +7,8 @@ use h4_sim::H4App;
 pub fn harness(app: H4App) -> Harness<'static, H4App> {
     Harness::builder()
         .with_size([1280.0, 800.0])
+        // The app's fonts, as `H4App::new` installs them (egui bundles none: Cargo.toml).
+        .with_context_setup(h4_sim::fonts::install)
         .build_ui_state(
             |ui, app: &mut H4App| {
                 app.tick(ui.ctx());
