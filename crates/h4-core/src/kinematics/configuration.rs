@@ -91,16 +91,17 @@ impl ArmPoints {
             return None;
         }
         let legs = robot.legs();
-        let mut out = *self;
-        out.theta = theta;
-        for i in 0..4 {
-            let (s, c) = small_sin_cos(delta[i]);
-            let (arm, tangent) = (self.arms[i], self.tangents[i]);
-            out.arms[i] = c * arm + s * tangent;
-            out.tangents[i] = c * tangent - s * arm;
-            out.elbows[i] = legs[i].motor_in_base + out.arms[i];
-        }
-        Some(out)
+        let turns = delta.to_array().map(small_sin_cos);
+        let arms: [DVec3; 4] =
+            std::array::from_fn(|i| turns[i].1 * self.arms[i] + turns[i].0 * self.tangents[i]);
+        Some(Self {
+            theta,
+            elbows: std::array::from_fn(|i| legs[i].motor_in_base + arms[i]),
+            tangents: std::array::from_fn(|i| {
+                turns[i].1 * self.tangents[i] - turns[i].0 * self.arms[i]
+            }),
+            arms,
+        })
     }
 }
 
@@ -153,20 +154,19 @@ impl Robot {
 
     /// Elbows, arm vectors and their θ-derivatives: B_i = A_i + L(cos θ_i x_ai − sin θ_i z_b).
     pub(crate) fn arm_points(&self, theta: DVec4) -> ArmPoints {
+        self.arm_points_from(theta, theta.to_array().map(f64::sin_cos))
+    }
+
+    /// [`Robot::arm_points`] from θ with its (sin θ_i, cos θ_i) already at hand.
+    pub(crate) fn arm_points_from(&self, theta: DVec4, sin_cos: [(f64, f64); 4]) -> ArmPoints {
         let legs = self.legs();
-        let mut points = ArmPoints {
+        let arms: [DVec3; 4] = std::array::from_fn(|i| self.arm_vector_from(i, sin_cos[i]));
+        ArmPoints {
             theta,
-            elbows: [DVec3::ZERO; 4],
-            tangents: [DVec3::ZERO; 4],
-            arms: [DVec3::ZERO; 4],
-        };
-        for i in 0..4 {
-            let arm = self.arm_vector(i, theta[i]);
-            points.arms[i] = arm;
-            points.elbows[i] = legs[i].motor_in_base + arm;
-            points.tangents[i] = legs[i].motor_axis.cross(arm);
+            elbows: std::array::from_fn(|i| legs[i].motor_in_base + arms[i]),
+            tangents: std::array::from_fn(|i| legs[i].motor_axis.cross(arms[i])),
+            arms,
         }
-        points
     }
 
     /// The configuration at `pose` from arm points already at hand and the joint offsets
@@ -184,7 +184,7 @@ impl Robot {
         let mut b = DVec4::ZERO;
         for i in 0..4 {
             let r = joint_offsets[legs[i].joint];
-            let rod = pose.position + r + legs[i].attachment_from_joint - arms.elbows[i];
+            let rod = self.attachment(i, pose, &joint_offsets) - arms.elbows[i];
             // s·(z × r) = s_y r_x − s_x r_y.
             rows[i] = rod.extend(rod.y * r.x - rod.x * r.y);
             b[i] = rod.dot(arms.tangents[i]);

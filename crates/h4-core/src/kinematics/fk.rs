@@ -157,11 +157,8 @@ impl Robot {
         joint_offsets: &[glam::DVec3; 2],
     ) -> DVec4 {
         let m = self.params().geometry.rod_length_m;
-        let legs = self.legs();
         DVec4::from_array(std::array::from_fn(|i| {
-            let attachment =
-                pose.position + joint_offsets[legs[i].joint] + legs[i].attachment_from_joint;
-            (attachment - arms.elbows[i]).length_squared() - m * m
+            (self.attachment(i, pose, joint_offsets) - arms.elbows[i]).length_squared() - m * m
         }))
     }
 

@@ -2,6 +2,7 @@
 
 use glam::{DVec3, DVec4};
 
+use super::configuration::ArmPoints;
 use super::Robot;
 use crate::pose::PlatePose;
 
@@ -80,11 +81,17 @@ impl Robot {
         if !pose.is_finite() {
             return Err(IkError::NonFinite);
         }
-        self.leg_angle_to(leg, self.attachments(pose)[leg], branch)
+        self.leg_half_angle(leg, self.attachments(pose)[leg], branch)
+            .map(|half| half.angle())
     }
 
     /// Eq. (2) for leg `leg` reaching the attachment point C_i (in Σb).
-    fn leg_angle_to(&self, leg: usize, attachment: DVec3, branch: Branch) -> Result<f64, IkError> {
+    fn leg_half_angle(
+        &self,
+        leg: usize,
+        attachment: DVec3,
+        branch: Branch,
+    ) -> Result<HalfAngle, IkError> {
         let p = self.in_motor_frame(leg, attachment);
         let (lambda, rho, mu) = (p.x, p.y, p.z);
         let g = &self.params().geometry;
@@ -113,9 +120,10 @@ impl Robot {
             Branch::ElbowOut => -mu - root,
             Branch::ElbowIn => -mu + root,
         };
-        // θ = 2 atan(num / (λ + W)); atan2 keeps the half-angle right when λ + W ≤ 0.
-        let theta = 2.0 * numerator.atan2(lambda + w);
-        Ok(wrap_angle(theta))
+        Ok(HalfAngle {
+            numerator,
+            denominator: lambda + w,
+        })
     }
 
     /// Motor angles for a pose in a working mode, eq. (2), checked against the arm stops.
@@ -124,8 +132,21 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<DVec4, IkError> {
-        let theta = self.inverse_kinematics_ignoring_stops(pose, mode)?;
+        self.inverse_arm_points(pose, mode)
+            .map(|(arms, _)| arms.theta)
+    }
+
+    /// [`Robot::inverse_kinematics`] with the arm points at the angles found and the joint
+    /// offsets r_k(α) of `pose`: what a configuration at `pose` needs, without evaluating sin θ
+    /// and cos θ again.
+    pub(crate) fn inverse_arm_points(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<(ArmPoints, [DVec3; 2]), IkError> {
+        let (arms, offsets) = self.inverse_arm_points_ignoring_stops(pose, mode)?;
         let limits = &self.params().limits;
+        let theta = arms.theta;
         match (0..4).find(|&leg| !(limits.arm_min_rad..=limits.arm_max_rad).contains(&theta[leg])) {
             Some(leg) => Err(IkError::OutOfRange {
                 leg: leg + 1,
@@ -133,7 +154,7 @@ impl Robot {
                 min_rad: limits.arm_min_rad,
                 max_rad: limits.arm_max_rad,
             }),
-            None => Ok(theta),
+            None => Ok((arms, offsets)),
         }
     }
 
@@ -153,12 +174,61 @@ impl Robot {
                 alpha_rad: pose.alpha_rad,
             });
         }
-        let attachments = self.attachments(pose);
-        let mut theta = [0.0; 4];
-        for (leg, angle) in theta.iter_mut().enumerate() {
-            *angle = self.leg_angle_to(leg, attachments[leg], mode.0[leg])?;
+        self.inverse_arm_points_ignoring_stops(pose, mode)
+            .map(|(arms, _)| arms.theta)
+    }
+
+    /// [`Robot::inverse_kinematics_ignoring_stops`] with the arm points and joint offsets (see
+    /// [`Robot::inverse_arm_points`]).
+    fn inverse_arm_points_ignoring_stops(
+        &self,
+        pose: &PlatePose,
+        mode: WorkingMode,
+    ) -> Result<(ArmPoints, [DVec3; 2]), IkError> {
+        if !pose.is_finite() {
+            return Err(IkError::NonFinite);
         }
-        Ok(DVec4::from_array(theta))
+        if pose.alpha_rad.abs() > std::f64::consts::TAU {
+            return Err(IkError::AlphaBeyondOneTurn {
+                alpha_rad: pose.alpha_rad,
+            });
+        }
+        let offsets = self.joint_offsets(pose.alpha_rad);
+        let mut theta = [0.0; 4];
+        let mut sin_cos = [(0.0, 1.0); 4];
+        for leg in 0..4 {
+            let half =
+                self.leg_half_angle(leg, self.attachment(leg, pose, &offsets), mode.0[leg])?;
+            theta[leg] = half.angle();
+            sin_cos[leg] = half.sin_cos();
+        }
+        let theta = DVec4::from_array(theta);
+        Ok((self.arm_points_from(theta, sin_cos), offsets))
+    }
+}
+
+/// A root of eq. (2) as tan(θ/2) = numerator / denominator.
+struct HalfAngle {
+    numerator: f64,
+    denominator: f64,
+}
+
+impl HalfAngle {
+    /// θ = 2·atan2(numerator, denominator) in (−π, π] (atan2 keeps the half-angle right when
+    /// the denominator λ + W ≤ 0).
+    fn angle(&self) -> f64 {
+        wrap_angle(2.0 * self.numerator.atan2(self.denominator))
+    }
+
+    /// (sin θ, cos θ) from the half-angle: (2nd, d² − n²) / (n² + d²).
+    fn sin_cos(&self) -> (f64, f64) {
+        let (n, d) = (self.numerator, self.denominator);
+        let r2 = n * n + d * d;
+        if r2 > 0.0 && r2.is_finite() {
+            (2.0 * n * d / r2, (d * d - n * n) / r2)
+        } else {
+            self.angle().sin_cos()
+        }
     }
 }
 

@@ -100,8 +100,14 @@ impl Robot {
 
     /// Rod attachments C_i in Σb.
     pub fn attachments(&self, pose: &PlatePose) -> [DVec3; 4] {
-        let d = self.joints(pose);
-        std::array::from_fn(|i| d[self.legs[i].joint] + self.legs[i].attachment_from_joint)
+        let offsets = self.joint_offsets(pose.alpha_rad);
+        std::array::from_fn(|i| self.attachment(i, pose, &offsets))
+    }
+
+    /// C_i = O_t + r_k + (C_i − D_k) for leg `leg`, from the joint offsets r_k(α) of `pose`.
+    pub(crate) fn attachment(&self, leg: usize, pose: &PlatePose, offsets: &[DVec3; 2]) -> DVec3 {
+        let l = &self.legs[leg];
+        pose.position + offsets[l.joint] + l.attachment_from_joint
     }
 
     /// Elbow B_i in Σb: A_i + L cos θ x_ai − L sin θ z_b (paper, §3.2).
@@ -111,7 +117,11 @@ impl Robot {
 
     /// B_i − A_i = L(cos θ x_ai − sin θ z_b).
     pub(crate) fn arm_vector(&self, leg: usize, theta_rad: f64) -> DVec3 {
-        let (s, c) = theta_rad.sin_cos();
+        self.arm_vector_from(leg, theta_rad.sin_cos())
+    }
+
+    /// [`Robot::arm_vector`] from (sin θ, cos θ).
+    pub(crate) fn arm_vector_from(&self, leg: usize, (s, c): (f64, f64)) -> DVec3 {
         self.params.geometry.arm_length_m
             * (c * self.legs[leg].radial_axis - DVec3::new(0.0, 0.0, s))
     }

@@ -86,10 +86,18 @@ pub fn integrate_step(
     integrator: Integrator,
     torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<PlantState, StepFailure> {
-    let start = robot
+    let mut configuration = robot
         .forward_configuration(state.theta, &state.pose, &FkSettings::default())
         .map_err(StepFailure::ForwardKinematics)?;
-    integrate_from(robot, plant, state, &start, dt_s, integrator, torque).map(|(s, _)| s)
+    integrate_from(
+        robot,
+        plant,
+        state,
+        &mut configuration,
+        dt_s,
+        integrator,
+        torque,
+    )
 }
 
 /// The state at a step's end before X is closed again on θ, with the configuration to close it
@@ -148,28 +156,27 @@ fn unclosed_end(
     }
 }
 
-/// [`integrate_step`] from an already closed configuration of `state`; also returns the closed
-/// configuration at the end of the step, to start the next one.
+/// [`integrate_step`] from the closed configuration `configuration` of `state`, which becomes
+/// the closed configuration at the step's end (left as it was when the step fails).
 pub(crate) fn integrate_from(
     robot: &Robot,
     plant: &Plant,
     state: &PlantState,
-    start: &Configuration,
+    configuration: &mut Configuration,
     dt_s: f64,
     integrator: Integrator,
     torque: impl FnMut(DVec4, DVec4) -> DVec4,
-) -> Result<(PlantState, Configuration), StepFailure> {
-    let end = unclosed_end(robot, plant, state, start, dt_s, integrator, torque)?;
+) -> Result<PlantState, StepFailure> {
+    let end = unclosed_end(robot, plant, state, configuration, dt_s, integrator, torque)?;
     // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
-    let closed = robot
+    *configuration = robot
         .forward_configuration_near(end.theta, &end.pose, &end.nearby, &FkSettings::default())
         .map_err(StepFailure::ForwardKinematics)?;
-    let next = PlantState {
+    Ok(PlantState {
         theta: end.theta,
         theta_dot: end.theta_dot,
-        pose: closed.pose,
-    };
-    Ok((next, closed))
+        pose: configuration.pose,
+    })
 }
 
 #[cfg(test)]

@@ -330,11 +330,11 @@ impl Simulation {
         let command = self.command;
         let start = servo_torque(kv, command, self.state.theta_dot, limit);
         let mut saturated = start.saturated;
-        let (next, configuration) = integrate_from(
+        let next = integrate_from(
             &self.robot,
             &self.plant,
             &self.state,
-            &self.configuration,
+            &mut self.configuration,
             dt,
             self.config.integrator,
             |_, theta_dot| {
@@ -348,7 +348,6 @@ impl Simulation {
         .map_err(|e| halted(self.time_s + dt, e.into()))?;
         self.time_s += dt;
         self.state = next;
-        self.configuration = configuration;
         let pose_d = self.desired_at(self.time_s).pose;
         let interpolated = self.reference_segment.and_then(|seg| seg.eval(self.time_s));
         let (theta_d, theta_dot_d) = match interpolated {
@@ -358,7 +357,7 @@ impl Simulation {
                 (exact.theta, exact.theta_dot)
             }
         };
-        let closure = configuration.closure_errors_m().abs().max_element();
+        let closure = self.configuration.closure_errors_m().abs().max_element();
         self.last = StepRecord {
             t_s: self.time_s,
             theta: next.theta,

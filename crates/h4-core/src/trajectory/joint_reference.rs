@@ -72,8 +72,8 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<Configuration, ReferenceError> {
-        let theta = self.inverse_kinematics(pose, mode)?;
-        let configuration = self.configuration(theta, pose);
+        let (arms, offsets) = self.inverse_arm_points(pose, mode)?;
+        let configuration = self.configuration_from_arms(&arms, pose, offsets);
         configuration.check_well_conditioned()?;
         Ok(configuration)
     }
