@@ -7,7 +7,7 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
-use super::{joint_map, joint_map_transpose, plate_mass_matrix, MotionKinematics};
+use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
 use crate::linalg;
 use crate::params::Params;
 
@@ -152,27 +152,27 @@ impl Plant {
         let jt = j.transpose();
         let g = DVec3::new(0.0, 0.0, -self.gravity);
         let masses = self.joint_masses(&cfg.leg_joint);
-        let plate_side = plate_mass_matrix(
+        let plate = PlateMass::new(
             &cfg.joint_offsets,
             masses,
             self.plate_mass,
             self.plate_inertia,
         );
-        let mut m = jt * (plate_side * j);
-        // At the elbows: the rotor and the rods' elbow mass on the diagonal and, for distributed
-        // rods, the cross terms Σ_i m_bc(q_i e_iᵀ + e_i q_iᵀ), q_i = (T_kJ)ᵀ ∂B_i/∂θ_i: C + Cᵀ
-        // for the matrix C whose columns are the q_i.
+        // M = JᵀPJ + m_bc(JᵀW + WᵀJ) + D. JᵀPJ is the plate side. For distributed rods, the
+        // cross terms Σ_i m_bc(q_i e_iᵀ + e_i q_iᵀ) with q_i = (T_kJ)ᵀ∂B_i/∂θ_i = JᵀW_i, W's
+        // column i being T_kᵀ∂B_i/∂θ_i. D, diagonal: the rotors and the rods' elbow mass. With
+        // V = ½PJ + m_bc·W, M = JᵀV + (JᵀV)ᵀ + D: one product, and M exactly symmetric.
         let tangents = &cfg.elbow_tangents;
-        m += linalg::diag(DVec4::from_array(
-            tangents.map(|t| self.rotor_inertia + self.m_bb * t.length_squared()),
-        ));
-        if self.m_bc != 0.0 {
-            let arm_side = DMat4::from_cols_array_2d(&std::array::from_fn(|i| {
-                joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]).to_array()
-            }));
-            let c = jt * arm_side * self.m_bc;
-            m += c + c.transpose();
-        }
+        let v = DMat4::from_cols_array_2d(&std::array::from_fn(|i| {
+            let w = joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]);
+            (0.5 * plate.times(j.col(i)) + self.m_bc * w).to_array()
+        }));
+        let half = jt * v;
+        let m = half
+            + half.transpose()
+            + linalg::diag(DVec4::from_array(
+                tangents.map(|t| self.rotor_inertia + self.m_bb * t.length_squared()),
+            ));
         // Bias acceleration of D_k (θ̈ = 0): T_k·J̇θ̇ − α̇²r_k.
         let alpha_dot = motion.twist.w;
         let joint_acc = cfg

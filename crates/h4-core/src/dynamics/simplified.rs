@@ -5,7 +5,7 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
-use super::{joint_map, joint_map_transpose, plate_mass_matrix, MotionKinematics};
+use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
 use crate::kinematics::{Configuration, SingularityError};
 use crate::linalg;
 use crate::params::Params;
@@ -100,12 +100,13 @@ impl SimplifiedModel {
 
     /// I(θ) = I_va + I_m + JᵀM_bcJ + Σ_k (T_kJ)ᵀM_bl(T_kJ), eq. (5).
     pub fn mass_matrix(&self, motion: &MotionKinematics<'_>) -> DMat4 {
-        let mx = plate_mass_matrix(
+        let mx = PlateMass::new(
             &motion.configuration.joint_offsets,
             [self.lateral_mass_kg; 2],
             self.plate_mass_kg,
             self.plate_inertia_kgm2,
-        );
+        )
+        .matrix();
         let j = motion.jacobian;
         linalg::diag(DVec4::splat(self.motor_side_inertia_kgm2)) + j.transpose() * mx * j
     }
