@@ -3,11 +3,11 @@
 
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 use h4_core::{
     run_cycle, AdeptCycle, ControllerKind, DVec3, DVec4, FkSettings, MotionKinematics, Params,
-    Plant, PlantOptions, PlatePose, Robot, SimConfig, SimplifiedModel, SlicePlane, WorkingMode,
-    WorkspaceSlice,
+    Plant, PlantOptions, PlatePose, PlateTrajectory, Robot, SimConfig, SimplifiedModel, Simulation,
+    SlicePlane, WorkingMode, WorkspaceSlice,
 };
 
 fn kinematics(c: &mut Criterion) {
@@ -84,6 +84,21 @@ fn whole_cycle(c: &mut Criterion) {
             })
         });
     }
+    // The plant steps of the default cycle alone, without the start-of-run checks (the
+    // trajectory's reachability at 400 points): the cost per simulated second of a run that
+    // goes on, as in the app.
+    let cycle = AdeptCycle::new(0.84).unwrap();
+    group.bench_function("dynamic_0.84s_steps_only", |b| {
+        b.iter_batched(
+            || Simulation::new(Params::default(), auto, PlateTrajectory::Adept(cycle)).unwrap(),
+            |mut sim| {
+                sim.advance(0.84, |r| {
+                    black_box(r);
+                })
+            },
+            BatchSize::SmallInput,
+        )
+    });
     group.finish();
 }
 

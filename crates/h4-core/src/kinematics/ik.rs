@@ -132,8 +132,8 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<DVec4, IkError> {
-        self.inverse_arm_points(pose, mode)
-            .map(|(arms, _)| arms.theta)
+        let theta = self.inverse_kinematics_ignoring_stops(pose, mode)?;
+        self.check_stops(theta).map(|()| theta)
     }
 
     /// [`Robot::inverse_kinematics`] with the arm points at the angles found and the joint
@@ -144,18 +144,19 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<(ArmPoints, [DVec3; 2]), IkError> {
-        let (arms, offsets) = self.inverse_arm_points_ignoring_stops(pose, mode)?;
-        let limits = &self.params().limits;
-        let theta = arms.theta;
-        match (0..4).find(|&leg| !(limits.arm_min_rad..=limits.arm_max_rad).contains(&theta[leg])) {
-            Some(leg) => Err(IkError::OutOfRange {
-                leg: leg + 1,
-                angle_rad: theta[leg],
-                min_rad: limits.arm_min_rad,
-                max_rad: limits.arm_max_rad,
-            }),
-            None => Ok((arms, offsets)),
+        check_pose(pose)?;
+        let offsets = self.joint_offsets(pose.alpha_rad);
+        let attachments: [DVec3; 4] = std::array::from_fn(|i| self.attachment(i, pose, &offsets));
+        let mut theta = [0.0; 4];
+        let mut sin_cos = [(0.0, 1.0); 4];
+        for leg in 0..4 {
+            let half = self.leg_half_angle(leg, attachments[leg], mode.0[leg])?;
+            theta[leg] = half.angle();
+            sin_cos[leg] = half.sin_cos();
         }
+        let theta = DVec4::from_array(theta);
+        self.check_stops(theta)?;
+        Ok((self.arm_points_from(theta, sin_cos), offsets))
     }
 
     /// Eq. (2) for all four legs in a working mode, wherever the arms end up: with the default
@@ -166,45 +167,43 @@ impl Robot {
         pose: &PlatePose,
         mode: WorkingMode,
     ) -> Result<DVec4, IkError> {
-        if !pose.is_finite() {
-            return Err(IkError::NonFinite);
+        check_pose(pose)?;
+        let attachments = self.attachments(pose);
+        let mut theta = [0.0; 4];
+        for (leg, angle) in theta.iter_mut().enumerate() {
+            *angle = self
+                .leg_half_angle(leg, attachments[leg], mode.0[leg])?
+                .angle();
         }
-        if pose.alpha_rad.abs() > std::f64::consts::TAU {
-            return Err(IkError::AlphaBeyondOneTurn {
-                alpha_rad: pose.alpha_rad,
-            });
-        }
-        self.inverse_arm_points_ignoring_stops(pose, mode)
-            .map(|(arms, _)| arms.theta)
+        Ok(DVec4::from_array(theta))
     }
 
-    /// [`Robot::inverse_kinematics_ignoring_stops`] with the arm points and joint offsets (see
-    /// [`Robot::inverse_arm_points`]).
-    fn inverse_arm_points_ignoring_stops(
-        &self,
-        pose: &PlatePose,
-        mode: WorkingMode,
-    ) -> Result<(ArmPoints, [DVec3; 2]), IkError> {
-        if !pose.is_finite() {
-            return Err(IkError::NonFinite);
+    /// The first arm outside its stops, as an error.
+    fn check_stops(&self, theta: DVec4) -> Result<(), IkError> {
+        let limits = &self.params().limits;
+        match (0..4).find(|&leg| !(limits.arm_min_rad..=limits.arm_max_rad).contains(&theta[leg])) {
+            Some(leg) => Err(IkError::OutOfRange {
+                leg: leg + 1,
+                angle_rad: theta[leg],
+                min_rad: limits.arm_min_rad,
+                max_rad: limits.arm_max_rad,
+            }),
+            None => Ok(()),
         }
-        if pose.alpha_rad.abs() > std::f64::consts::TAU {
-            return Err(IkError::AlphaBeyondOneTurn {
-                alpha_rad: pose.alpha_rad,
-            });
-        }
-        let offsets = self.joint_offsets(pose.alpha_rad);
-        let mut theta = [0.0; 4];
-        let mut sin_cos = [(0.0, 1.0); 4];
-        for leg in 0..4 {
-            let half =
-                self.leg_half_angle(leg, self.attachment(leg, pose, &offsets), mode.0[leg])?;
-            theta[leg] = half.angle();
-            sin_cos[leg] = half.sin_cos();
-        }
-        let theta = DVec4::from_array(theta);
-        Ok((self.arm_points_from(theta, sin_cos), offsets))
     }
+}
+
+/// A pose IK can work on: finite, α within one turn.
+fn check_pose(pose: &PlatePose) -> Result<(), IkError> {
+    if !pose.is_finite() {
+        return Err(IkError::NonFinite);
+    }
+    if pose.alpha_rad.abs() > std::f64::consts::TAU {
+        return Err(IkError::AlphaBeyondOneTurn {
+            alpha_rad: pose.alpha_rad,
+        });
+    }
+    Ok(())
 }
 
 /// A root of eq. (2) as tan(θ/2) = numerator / denominator.
