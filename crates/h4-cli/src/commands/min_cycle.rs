@@ -16,9 +16,6 @@ use super::run::config_with;
 use crate::cli::{LawArg, MinCycleArgs, OnOff};
 use crate::output::print_out;
 
-/// Accepted share of a trapezoidal segment spent accelerating (the core clamps to this).
-const ACCEL_FRACTION_RANGE: core::ops::RangeInclusive<f64> = 1e-3..=0.5;
-
 /// What `min-cycle` prints as JSON.
 #[derive(Debug, Serialize)]
 pub struct MinCycle {
@@ -102,11 +99,11 @@ pub fn motion_law(law: LawArg, accel_fraction: Option<f64>) -> anyhow::Result<Mo
         (LawArg::Cycloidal, None) => Ok(MotionLaw::Cycloidal),
         (LawArg::Trapezoidal, fraction) => {
             let accel_fraction = fraction.unwrap_or(1.0 / 3.0);
-            if !ACCEL_FRACTION_RANGE.contains(&accel_fraction) {
+            if !MotionLaw::ACCEL_FRACTION_RANGE.contains(&accel_fraction) {
                 bail!(
                     "--accel-fraction must be in [{}, {}], got {accel_fraction:?}",
-                    ACCEL_FRACTION_RANGE.start(),
-                    ACCEL_FRACTION_RANGE.end()
+                    MotionLaw::ACCEL_FRACTION_RANGE.start(),
+                    MotionLaw::ACCEL_FRACTION_RANGE.end()
                 );
             }
             Ok(MotionLaw::TrapezoidalVelocity { accel_fraction })

@@ -88,6 +88,7 @@ impl AdeptCycle {
                 return Err(TrajectoryError::Invalid { field, value });
             }
         }
+        self.law.validate()?;
         if !self.start.is_finite() || !self.end.is_finite() {
             return Err(TrajectoryError::Invalid {
                 field: "start/end pose",
@@ -323,6 +324,33 @@ mod tests {
         c.end.alpha_rad = 1.2;
         c.start.alpha_rad = -1.2;
         assert_eq!(c.validate(), Ok(()));
+    }
+
+    /// A trapezoidal law's acceleration share outside [1e-3, 0.5], or NaN, is refused by name.
+    #[test]
+    fn a_trapezoidal_law_needs_a_sensible_acceleration_share() {
+        let mut c = AdeptCycle::new(0.84).unwrap();
+        for bad in [0.0, 0.6, -0.1, f64::NAN, f64::INFINITY] {
+            c.law = MotionLaw::TrapezoidalVelocity {
+                accel_fraction: bad,
+            };
+            assert!(
+                matches!(
+                    c.validate(),
+                    Err(TrajectoryError::Invalid {
+                        field: "law.accel_fraction",
+                        ..
+                    })
+                ),
+                "{bad}"
+            );
+        }
+        for good in [1e-3, 1.0 / 3.0, 0.5] {
+            c.law = MotionLaw::TrapezoidalVelocity {
+                accel_fraction: good,
+            };
+            assert_eq!(c.validate(), Ok(()), "{good}");
+        }
     }
 
     #[test]

@@ -14,6 +14,24 @@ pub enum MotionLaw {
 }
 
 impl MotionLaw {
+    /// The share of a move a trapezoidal law may spend accelerating (and again decelerating).
+    pub const ACCEL_FRACTION_RANGE: core::ops::RangeInclusive<f64> = 1e-3..=0.5;
+
+    /// A trapezoidal law's fraction must lie in [`Self::ACCEL_FRACTION_RANGE`] (NaN does not).
+    pub fn validate(&self) -> Result<(), super::TrajectoryError> {
+        match *self {
+            Self::TrapezoidalVelocity { accel_fraction }
+                if !Self::ACCEL_FRACTION_RANGE.contains(&accel_fraction) =>
+            {
+                Err(super::TrajectoryError::Invalid {
+                    field: "law.accel_fraction",
+                    value: accel_fraction,
+                })
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// (s, ds/dτ, d²s/dτ²) at τ, clamped to [0, 1].
     pub fn eval(&self, tau: f64) -> (f64, f64, f64) {
         let t = tau.clamp(0.0, 1.0);
@@ -33,7 +51,10 @@ impl MotionLaw {
                 (t - s / TAU, 1.0 - c, TAU * s)
             }
             Self::TrapezoidalVelocity { accel_fraction } => {
-                let a = accel_fraction.clamp(1e-3, 0.5);
+                let a = accel_fraction.clamp(
+                    *Self::ACCEL_FRACTION_RANGE.start(),
+                    *Self::ACCEL_FRACTION_RANGE.end(),
+                );
                 let v = 1.0 / (1.0 - a);
                 let acc = v / a;
                 if t < a {
@@ -54,7 +75,11 @@ impl MotionLaw {
             Self::Quintic => 1.875,
             Self::Cycloidal => 2.0,
             Self::TrapezoidalVelocity { accel_fraction } => {
-                1.0 / (1.0 - accel_fraction.clamp(1e-3, 0.5))
+                1.0 / (1.0
+                    - accel_fraction.clamp(
+                        *Self::ACCEL_FRACTION_RANGE.start(),
+                        *Self::ACCEL_FRACTION_RANGE.end(),
+                    ))
             }
         }
     }
