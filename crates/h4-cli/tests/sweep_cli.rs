@@ -35,7 +35,7 @@ fn assert_one_line_error(o: &Output, needle: &str) {
 }
 
 /// The keys a sweep row adds to `run --summary-json`'s.
-const ROW_KEYS: [&str; 5] = ["kp", "kd", "kv", "sample_period_s", "halted"];
+const ROW_KEYS: [&str; 4] = ["kp", "kd", "kv", "sample_period_s"];
 
 /// Compares a sweep row with the single `h4 run` of the same settings: every key of its
 /// summary (but the wall time) equal, as parsed JSON; or, for a run that halts, the same halt,
@@ -63,9 +63,10 @@ fn check_row_against_run(row: &Map<String, Value>, controller: &str, saturation:
         "--summary-json",
         "-",
     ]);
+    // Halted or not, `h4 run` writes its summary, which the row repeats.
+    let single: Value = serde_json::from_slice(&run.stdout).expect("summary JSON");
+    let single = single.as_object().unwrap();
     if run.status.success() {
-        let single: Value = serde_json::from_slice(&run.stdout).expect("summary JSON");
-        let single = single.as_object().unwrap();
         assert_eq!(row["halted"], Value::Null, "{row:?}");
         let mut keys: Vec<&String> = single
             .keys()
@@ -92,7 +93,8 @@ fn check_row_against_run(row: &Map<String, Value>, controller: &str, saturation:
             );
         }
     } else {
-        // `h4 run` refuses a halted run with the halt; the sweep keeps it as a row.
+        // `h4 run` fails with the halt, after its summary of the steps before it; the sweep
+        // keeps it as a row.
         let err = stderr(&run);
         let halted = row["halted"].as_str().expect("a halt reason");
         assert!(err.contains(&format!(": {halted}")), "{err} vs {halted}");
@@ -103,6 +105,20 @@ fn check_row_against_run(row: &Map<String, Value>, controller: &str, saturation:
             .unwrap()
             .parse()
             .unwrap();
+        assert_eq!(single["halted"], row["halted"]);
+        let at = single["halted_at_s"].as_f64().expect("the halt's time");
+        assert!(
+            (at - t_s).abs() < 1e-3,
+            "halted_at_s {at} vs the message's {t_s}"
+        );
+        for (key, value) in single {
+            if key != "wall_s" {
+                assert_eq!(
+                    &row[key], value,
+                    "{key} of the halted run, run against sweep"
+                );
+            }
+        }
         let simulated = row["simulated_s"].as_f64().unwrap();
         assert!(simulated < t_s && simulated > 0.0, "{simulated} vs {t_s}");
         // Its metrics are the core's up to the halt, key by key.

@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use h4_core::{
-    run_cycle_outcome, run_cycle_recorded, AdeptCycle, ControllerKind, Gains, Metrics, Params,
-    PlantStep, SimConfig, SimError, StepRecord,
+    run_cycle_outcome, run_cycle_recorded, AdeptCycle, ControllerKind, ErrorChain, Gains, Metrics,
+    Params, PlantStep, SimConfig, SimError, StepRecord,
 };
 use serde::Serialize;
 
@@ -33,6 +33,10 @@ pub struct Summary {
     pub metrics: Metrics,
     /// Wall time of the simulation itself.
     pub wall_s: f64,
+    /// Why the run stopped before the end of the cycle, and when (s); null when it ran to the
+    /// end. The metrics then cover the steps before the halt.
+    pub halted: Option<String>,
+    pub halted_at_s: Option<f64>,
 }
 
 impl From<ControllerArg> for ControllerKind {
@@ -88,6 +92,7 @@ impl Summary {
         cycle: &AdeptCycle,
         metrics: Metrics,
         wall_s: f64,
+        halt: Option<&SimError>,
     ) -> Self {
         Self {
             controller: config.controller.name(),
@@ -104,6 +109,14 @@ impl Summary {
             model_payload_kg: config.model_payload_kg,
             metrics,
             wall_s,
+            halted: halt.map(|e| match e.halt_reason() {
+                Some(reason) => ErrorChain(reason).to_string(),
+                None => ErrorChain(e).to_string(),
+            }),
+            halted_at_s: halt.and_then(|e| match e {
+                SimError::Halted { t_s, .. } => Some(*t_s),
+                _ => None,
+            }),
         }
     }
 }
@@ -120,7 +133,7 @@ pub fn simulate(
     let start = std::time::Instant::now();
     let report = run_cycle_recorded(params, config, cycle, record_every)?;
     let wall_s = start.elapsed().as_secs_f64();
-    let summary = Summary::new(&config, plant_dt_s, &cycle, report.metrics, wall_s);
+    let summary = Summary::new(&config, plant_dt_s, &cycle, report.metrics, wall_s, None);
     Ok((report.records, summary))
 }
 
@@ -136,18 +149,25 @@ pub fn simulate_outcome(
     let start = std::time::Instant::now();
     let outcome = run_cycle_outcome(params, config, cycle, on_record)?;
     let wall_s = start.elapsed().as_secs_f64();
-    let summary = Summary::new(&config, plant_dt_s, &cycle, outcome.metrics, wall_s);
+    let summary = Summary::new(
+        &config,
+        plant_dt_s,
+        &cycle,
+        outcome.metrics,
+        wall_s,
+        outcome.halt.as_ref(),
+    );
     Ok((summary, outcome.halt))
 }
 
 /// Runs one cycle and streams every `record_every`-th record as CSV into `csv` (if any), so
-/// memory does not grow with the run. A halt is an error.
+/// memory does not grow with the run. A halt comes with the summary of the steps before it.
 fn simulate_streaming(
     params: Params,
     config: SimConfig,
     args: &RunArgs,
     mut csv: Option<&mut Sink>,
-) -> anyhow::Result<Summary> {
+) -> anyhow::Result<(Summary, Option<SimError>)> {
     let cycle = AdeptCycle::with_rotation(args.cycle_time, args.rotation_deg.to_radians())?;
     let every = args.record_every.max(1);
     if let Some(out) = csv.as_deref_mut() {
@@ -161,13 +181,10 @@ fn simulate_streaming(
         }
         k += 1;
     })?;
-    if let Some(halt) = halt {
-        return Err(halt.into());
-    }
     if let Some(e) = write_error {
         return Err(e).context("cannot write the CSV");
     }
-    Ok(summary)
+    Ok((summary, halt))
 }
 
 pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
@@ -178,7 +195,7 @@ pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
     }
     let config = config(args);
     let mut csv = args.csv.as_deref().map(Sink::open).transpose()?;
-    let summary = simulate_streaming(params, config, args, csv.as_mut())?;
+    let (summary, halt) = simulate_streaming(params, config, args, csv.as_mut())?;
     if let Some(out) = csv {
         out.finish().context("cannot write the CSV")?;
     }
@@ -191,7 +208,8 @@ pub fn run(params: Params, args: &RunArgs) -> anyhow::Result<()> {
         None if csv_to_stdout => eprint_summary(&human_summary(&summary)),
         None => print_out(&human_summary(&summary))?,
     }
-    Ok(())
+    // The CSV and the summary cover the steps before a halt; the halt is still the outcome.
+    halt.map_or(Ok(()), |h| Err(h.into()))
 }
 
 /// Writes the paper command's CSV files.
@@ -215,8 +233,13 @@ fn human_summary(s: &Summary) -> String {
     let mrad = m.max_joint_error_rad.map(|e| format!("{:.3}", e * 1e3));
     let rms = m.rms_joint_error_rad.map(|e| format!("{:.3}", e * 1e3));
     let tau = m.peak_torque_nm.map(|t| format!("{t:.2}"));
+    let halted = match (&s.halted, s.halted_at_s) {
+        (Some(reason), Some(t_s)) => format!("\n  halted at t = {t_s:.4} s: {reason}"),
+        (Some(reason), None) => format!("\n  halted: {reason}"),
+        _ => String::new(),
+    };
     format!(
-        "{} at Tc = {} s (saturation {}):\n  max joint error [mrad]: {}\n  rms joint error [mrad]: {}\n  max plate error [mm]: x {:.3}, y {:.3}, z {:.3}\n  peak torque [N·m]: {}\n  saturated: {:.1} % of the time\n  peak speed: {:.2} rad/s\n  max closure error: {:.1e} m\n  simulated {:.3} s in {:.1} ms",
+        "{} at Tc = {} s (saturation {}):\n  max joint error [mrad]: {}\n  rms joint error [mrad]: {}\n  max plate error [mm]: x {:.3}, y {:.3}, z {:.3}\n  peak torque [N·m]: {}\n  saturated: {:.1} % of the time\n  peak speed: {:.2} rad/s\n  max closure error: {:.1e} m\n  simulated {:.3} s in {:.1} ms{}",
         s.controller,
         s.cycle_time_s,
         if s.saturation { "on" } else { "off" },
@@ -230,6 +253,7 @@ fn human_summary(s: &Summary) -> String {
         m.peak_speed_rad_s,
         m.max_closure_error_m,
         m.simulated_s,
-        s.wall_s * 1e3
+        s.wall_s * 1e3,
+        halted
     )
 }

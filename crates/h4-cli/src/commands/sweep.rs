@@ -3,7 +3,7 @@
 use std::io::IsTerminal;
 
 use anyhow::Context;
-use h4_core::{AdeptCycle, ErrorChain, Gains, Params, ParamsError, PlantStep, SimConfig};
+use h4_core::{AdeptCycle, Gains, Params, ParamsError, PlantStep, SimConfig};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -149,8 +149,8 @@ fn check_gains(
     Ok(())
 }
 
-/// One run of the sweep: its gains, the summary `h4 run --summary-json` prints for them, and
-/// its halt.
+/// One run of the sweep: its gains and the summary `h4 run --summary-json` prints for them,
+/// with its halt if it stopped early.
 #[derive(Debug, Serialize)]
 pub struct Row {
     pub kp: f64,
@@ -159,8 +159,6 @@ pub struct Row {
     pub sample_period_s: f64,
     #[serde(flatten)]
     pub summary: Summary,
-    /// Why the run stopped before the end of the cycle (null when it ran to the end).
-    pub halted: Option<String>,
 }
 
 pub fn sweep(params: &Params, args: &SweepArgs) -> anyhow::Result<()> {
@@ -233,7 +231,7 @@ pub fn sweep(params: &Params, args: &SweepArgs) -> anyhow::Result<()> {
 
 fn run_row(params: &Params, config: SimConfig, cycle: AdeptCycle) -> anyhow::Result<Row> {
     let g = config.gains;
-    let (summary, halt) =
+    let (summary, _) =
         simulate_outcome(params.clone(), config, cycle, |_| {}).with_context(|| gains_label(&g))?;
     Ok(Row {
         kp: g.kp_per_s,
@@ -241,10 +239,6 @@ fn run_row(params: &Params, config: SimConfig, cycle: AdeptCycle) -> anyhow::Res
         kv: g.kv_nm_per_rad_s,
         sample_period_s: g.sample_period_s,
         summary,
-        halted: halt.map(|e| match e.halt_reason() {
-            Some(reason) => ErrorChain(reason).to_string(),
-            None => ErrorChain(&e).to_string(),
-        }),
     })
 }
 
@@ -282,7 +276,7 @@ fn table(rows: &[Row]) -> String {
             r.sample_period_s * 1e3,
             m.worst_joint_error_rad() * 1e3,
             m.worst_torque_nm(),
-            r.halted.as_deref().unwrap_or("-")
+            r.summary.halted.as_deref().unwrap_or("-")
         ));
     }
     out
