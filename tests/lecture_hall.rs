@@ -64,6 +64,30 @@ fn unstable_gains_are_flagged_then_reset_keeps_them_and_restore_brings_the_paper
     assert!(h.state().sim_time_s() > 0.1);
 }
 
+/// Kd = 4 is stable with the command on time and unstable one sample late (the simulation
+/// agrees: h4-core's tests/loop_stability.rs); the warning follows the checkbox.
+#[test]
+fn a_late_command_is_in_the_stability_warning() {
+    let settings = Settings {
+        gains: Gains {
+            kd: 4.0,
+            ..Gains::PAPER
+        },
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("Unstable: the run").is_none());
+    h.get_by_label("Command one sample late").click();
+    h.run_steps(2);
+    assert!(h.state().settings().computation_delay);
+    h.get_by_label_contains("with the command one sample late");
+    h.get_by_label_contains("Kd = 4.00 is too large");
+    h.get_by_label("Command one sample late").click();
+    h.run_steps(2);
+    assert!(h.query_by_label_contains("Unstable: the run").is_none());
+}
+
 #[test]
 fn without_looping_a_finished_cycle_is_reported_as_complete() {
     let settings = Settings {

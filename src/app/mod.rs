@@ -21,6 +21,15 @@ use crate::view3d::{self, Handle, Scene, ViewResponse};
 use crate::workspace_view::WorkspaceView;
 use crate::{export, link};
 
+/// What the sampled loop's stability estimate depends on: it is redone when one changes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StabilityInputs {
+    gains: h4_core::Gains,
+    payload_kg: f64,
+    payload_inertia_kgm2: f64,
+    timing: h4_core::CommandTiming,
+}
+
 /// The H4 simulator app. Settings persist; everything else is runtime state.
 #[derive(Debug)]
 pub struct H4App {
@@ -46,7 +55,7 @@ pub struct H4App {
     /// The control the help pointed at, until this time (egui time, s).
     highlight: Option<(crate::help::Control, f64)>,
     /// The sampled loop's stability for these gains and this payload (dynamic modes).
-    loop_stability: Option<(h4_core::Gains, f64, Option<h4_core::LoopStability>)>,
+    loop_stability: Option<(StabilityInputs, Option<h4_core::LoopStability>)>,
     /// This session's runs, to compare, and whether their table is open.
     runs: crate::run_library::RunLibrary,
     runs_open: bool,
@@ -735,23 +744,28 @@ impl H4App {
 
     /// The sampled loop's stability for the gains set (dynamic modes).
     fn stability(&self) -> Option<h4_core::LoopStability> {
-        self.loop_stability.as_ref().and_then(|(_, _, s)| *s)
+        self.loop_stability.as_ref().and_then(|(_, s)| *s)
     }
 
-    /// Re-estimates the loop's stability when the gains or the payload changed.
+    /// Re-estimates the loop's stability when what it depends on changed.
     fn update_loop_stability(&mut self) {
         let s = &self.settings;
-        let key = (s.gains, s.payload_kg);
+        let inputs = StabilityInputs {
+            gains: s.gains,
+            payload_kg: s.payload_kg,
+            payload_inertia_kgm2: s.payload_inertia_kgm2,
+            timing: h4_core::CommandTiming::of_delay(s.computation_delay),
+        };
         if self
             .loop_stability
             .as_ref()
-            .is_some_and(|(g, p, _)| (*g, *p) == key)
+            .is_some_and(|(done, _)| *done == inputs)
         {
             return;
         }
         let (params, _) = crate::runner::params_and_config(s);
-        let estimate = h4_core::sampled_loop_stability(&s.gains, &params).ok();
-        self.loop_stability = Some((key.0, key.1, estimate));
+        let estimate = h4_core::sampled_loop_stability(&s.gains, &params, inputs.timing).ok();
+        self.loop_stability = Some((inputs, estimate));
     }
 
     /// What to tell the user about a run that stopped: the core's reason, the likely cause

@@ -384,7 +384,14 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&h4_core::LoopStability>) {
             "Unstable: the run will chatter at the torque limit or diverge.",
         ),
     };
-    let mut text = format!("{verdict} (|λ| = {:.2} per sample)", st.spectral_radius);
+    let late = match st.timing {
+        h4_core::CommandTiming::OnTime => "",
+        h4_core::CommandTiming::OneSampleLate => ", with the command one sample late",
+    };
+    let mut text = format!(
+        "{verdict} (|λ| = {:.2} per sample{late})",
+        st.spectral_radius
+    );
     if let Some(cause) = &st.cause {
         text.push(' ');
         text.push_str(&crate::app::sentence(&cause.to_string()));

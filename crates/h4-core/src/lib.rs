@@ -20,6 +20,7 @@ pub use control::sampled_loop_stability;
 pub use control::sampled_loop_stability_at;
 pub use control::servo_torque;
 pub use control::velocity_command;
+pub use control::CommandTiming;
 pub use control::ControllerInput;
 pub use control::ControllerKind;
 pub use control::Gains;

@@ -10,9 +10,9 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use h4_core::{
-    sampled_loop_stability, AdeptCycle, ControllerKind, DVec3, DVec4, Gains, HaltReason,
-    InstabilityCause, LoopStability, LoopVerdict, Params, PlatePose, PlateTrajectory, SimConfig,
-    SimError, Simulation, MARGINAL_RINGING_RATIO,
+    sampled_loop_stability, AdeptCycle, CommandTiming, ControllerKind, DVec3, DVec4, Gains,
+    HaltReason, InstabilityCause, LoopStability, LoopVerdict, Params, PlatePose, PlateTrajectory,
+    SimConfig, SimError, Simulation, MARGINAL_RINGING_RATIO,
 };
 
 struct Counting;
@@ -106,11 +106,17 @@ enum Motion {
 const STEP: DVec4 = DVec4::new(1e-3, -1e-3, 2e-3, 0.01);
 
 fn simulate(g: Gains, saturation: bool, motion: &Motion) -> Run {
+    simulate_timed(g, CommandTiming::OnTime, saturation, motion)
+}
+
+/// [`simulate`] with the command on time or one sample late.
+fn simulate_timed(g: Gains, timing: CommandTiming, saturation: bool, motion: &Motion) -> Run {
     let params = Params::default();
     let config = SimConfig {
         controller: ControllerKind::Dynamic,
         gains: g,
         saturation,
+        computation_delay: timing == CommandTiming::OneSampleLate,
         ..SimConfig::default()
     };
     let home = params.geometry.home;
@@ -198,6 +204,7 @@ fn swings_at_band_edge() -> usize {
 struct Case {
     name: &'static str,
     gains: Gains,
+    timing: CommandTiming,
     expected: LoopVerdict,
 }
 
@@ -205,7 +212,16 @@ fn case(name: &'static str, gains: Gains, expected: LoopVerdict) -> Case {
     Case {
         name,
         gains,
+        timing: CommandTiming::OnTime,
         expected,
+    }
+}
+
+/// A case with the command one sample late (`SimConfig::computation_delay`).
+fn late_case(name: &'static str, gains: Gains, expected: LoopVerdict) -> Case {
+    Case {
+        timing: CommandTiming::OneSampleLate,
+        ..case(name, gains, expected)
     }
 }
 
@@ -223,6 +239,25 @@ fn grid() -> Vec<Case> {
         case("Kd 5.8", gains(100.0, 5.8, 11.0, 1e-3), Marginal),
         case("Kd 3, ΔT 2 ms", gains(100.0, 3.0, 11.0, 2e-3), Marginal),
         case("Kd 0, ΔT 20 ms", gains(100.0, 0.0, 11.0, 0.02), Stable),
+        // One sample late: the delay alone turns some of the stable sets above unstable.
+        late_case("paper, late", Gains::PAPER, Stable),
+        late_case("Kd 3, late", gains(100.0, 3.0, 11.0, 1e-3), Stable),
+        late_case("Kd 4, late", gains(100.0, 4.0, 11.0, 1e-3), Unstable),
+        late_case(
+            "Kp 1000, Kd 0, late",
+            gains(1000.0, 0.0, 11.0, 1e-3),
+            Unstable,
+        ),
+        late_case(
+            "Kp 650, Kd 0, late",
+            gains(650.0, 0.0, 11.0, 1e-3),
+            Marginal,
+        ),
+        late_case(
+            "Kd 2.5, ΔT 2 ms, late",
+            gains(100.0, 2.5, 11.0, 2e-3),
+            Unstable,
+        ),
         case(
             "Kp 1500, ΔT 20 ms",
             gains(1500.0, 2.5, 11.0, 0.02),
@@ -237,7 +272,11 @@ fn grid() -> Vec<Case> {
 }
 
 fn analyse(g: &Gains) -> LoopStability {
-    sampled_loop_stability(g, &Params::default()).unwrap()
+    analyse_timed(g, CommandTiming::OnTime)
+}
+
+fn analyse_timed(g: &Gains, timing: CommandTiming) -> LoopStability {
+    sampled_loop_stability(g, &Params::default(), timing).unwrap()
 }
 
 /// What the simulation must show for each verdict. Small-signal (a few mrad, no torque limit):
@@ -283,9 +322,9 @@ fn predicted_verdicts_agree_with_the_simulation() {
     }
     let mut failures = Vec::new();
     for c in &cases {
-        let s = analyse(&c.gains);
-        let step = simulate(c.gains, false, &Motion::Step);
-        let adept = simulate(c.gains, true, &Motion::Adept);
+        let s = analyse_timed(&c.gains, c.timing);
+        let step = simulate_timed(c.gains, c.timing, false, &Motion::Step);
+        let adept = simulate_timed(c.gains, c.timing, true, &Motion::Adept);
         eprintln!(
             "{:30} ρ {:.3}  R {:.3}  {:8} | step, no limit: {} | Adept 0.84 s, limit: {}",
             c.name,
@@ -476,13 +515,15 @@ fn analysis_allocates_nothing() {
     COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let mut causes = 0;
-    for g in &sets {
-        if let Ok(s) = sampled_loop_stability(g, &params) {
-            causes += usize::from(s.cause.is_some());
+    for timing in [CommandTiming::OnTime, CommandTiming::OneSampleLate] {
+        for g in &sets {
+            if let Ok(s) = sampled_loop_stability(g, &params, timing) {
+                causes += usize::from(s.cause.is_some());
+            }
         }
     }
     let allocations = ALLOCATIONS.load(Ordering::Relaxed) - before;
     COUNTING.with(|c| c.set(false));
     assert_eq!(allocations, 0);
-    assert_eq!(causes, 3);
+    assert_eq!(causes, 6);
 }

@@ -5,8 +5,8 @@ mod stability;
 
 pub use gains::Gains;
 pub use stability::{
-    axis_loop_stability, sampled_loop_stability, sampled_loop_stability_at, InstabilityCause,
-    LoopStability, LoopVerdict, StabilityError, MARGINAL_RINGING_RATIO,
+    axis_loop_stability, sampled_loop_stability, sampled_loop_stability_at, CommandTiming,
+    InstabilityCause, LoopStability, LoopVerdict, StabilityError, MARGINAL_RINGING_RATIO,
 };
 
 use glam::DVec4;

@@ -57,6 +57,16 @@
 //! e^(−πζ/√(1−ζ²)) of its equivalent damping ζ, whatever ΔT. With Kp > 0, R ≥ 1 exactly when
 //! ρ ≥ 1.
 //!
+//! # A command one sample late
+//!
+//! With a computation delay (`SimConfig::computation_delay`) the driver gets, during a sample,
+//! the command computed at the one before: the state grows by w_k = ΔT·u_k, and one sample maps
+//! (θ, ΔT·θ̇, w) by [[A, b], [−kᵀ, 0]] where M = A − b·kᵀ above, A = [[1, φ₁], [0, E]],
+//! b = g·(x·φ₂, 1 − E) and k = (Kp·ΔT, Kd). With z = 1 + μ its characteristic polynomial is
+//! μ³ + (2 − E)·μ² − 2p·μ + q (the same p and q: the constant term is Kp·ΔT·g·(1 − E)·(x·φ₂ + φ₁),
+//! and x·φ₂ + φ₁ = 1). Its real root lies in [−B, 0] (every coefficient is ≥ 0; B is Cauchy's
+//! bound) and is found by bisection; the other two come from the quadratic left.
+//!
 //! # Verdict
 //!
 //! - Unstable ([`LoopVerdict::Unstable`]) when ρ > 1;
@@ -104,6 +114,27 @@ use crate::params::{check_in, Params, ParamsError};
 ///
 /// 0.9 is the earliest onset seen, so the band errs towards warning.
 pub const MARGINAL_RINGING_RATIO: f64 = 0.9;
+
+/// When the drivers get the command computed at a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum CommandTiming {
+    /// At once (the paper's loop).
+    #[default]
+    OnTime,
+    /// One sample later: computing it takes ΔT (`SimConfig::computation_delay`).
+    OneSampleLate,
+}
+
+impl CommandTiming {
+    /// The timing a simulation with this `computation_delay` runs.
+    pub fn of_delay(computation_delay: bool) -> Self {
+        if computation_delay {
+            Self::OneSampleLate
+        } else {
+            Self::OnTime
+        }
+    }
+}
 
 /// How a sampled loop will behave, from its linearisation.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -268,6 +299,8 @@ pub struct LoopStability {
     pub modal_inertias_kgm2: [f64; 4],
     /// The modal inertia (kg·m²) with the largest ringing ratio.
     pub critical_inertia_kgm2: f64,
+    /// When the drivers get the command, as analysed.
+    pub timing: CommandTiming,
 }
 
 impl fmt::Display for LoopStability {
@@ -307,6 +340,7 @@ const VISCOUS_RANGE: core::ops::RangeInclusive<f64> = 0.0..=100.0;
 pub fn sampled_loop_stability(
     gains: &Gains,
     params: &Params,
+    timing: CommandTiming,
 ) -> Result<LoopStability, StabilityError> {
     gains.validate()?;
     let robot = Robot::new(params.clone())?;
@@ -314,7 +348,7 @@ pub fn sampled_loop_stability(
     let theta = robot
         .inverse_kinematics(&home, WorkingMode::ELBOW_OUT)
         .map_err(ParamsError::UnreachableHome)?;
-    sampled_loop_stability_at(gains, params, &robot.configuration(theta, &home))
+    sampled_loop_stability_at(gains, params, &robot.configuration(theta, &home), timing)
 }
 
 /// Stability about a configuration (θ, X) of the robot described by `params`.
@@ -322,6 +356,7 @@ pub fn sampled_loop_stability_at(
     gains: &Gains,
     params: &Params,
     configuration: &Configuration,
+    timing: CommandTiming,
 ) -> Result<LoopStability, StabilityError> {
     gains.validate()?;
     let motion =
@@ -333,7 +368,7 @@ pub fn sampled_loop_stability_at(
     }
     let viscous = params.friction.viscous_nm_per_rad_s;
     check_in("friction.viscous_nm_per_rad_s", viscous, &VISCOUS_RANGE)?;
-    Ok(analyse(gains, modes, viscous))
+    Ok(analyse(gains, modes, viscous, timing))
 }
 
 /// Stability of one axis of inertia `inertia_kgm2` (kg·m²) with viscous friction
@@ -342,6 +377,7 @@ pub fn axis_loop_stability(
     gains: &Gains,
     inertia_kgm2: f64,
     viscous_nm_per_rad_s: f64,
+    timing: CommandTiming,
 ) -> Result<LoopStability, StabilityError> {
     gains.validate()?;
     check_inertia(inertia_kgm2)?;
@@ -350,7 +386,12 @@ pub fn axis_loop_stability(
         viscous_nm_per_rad_s,
         &VISCOUS_RANGE,
     )?;
-    Ok(analyse(gains, [inertia_kgm2; 4], viscous_nm_per_rad_s))
+    Ok(analyse(
+        gains,
+        [inertia_kgm2; 4],
+        viscous_nm_per_rad_s,
+        timing,
+    ))
 }
 
 fn check_inertia(value: f64) -> Result<(), StabilityError> {
@@ -362,8 +403,8 @@ fn check_inertia(value: f64) -> Result<(), StabilityError> {
 }
 
 /// Validated gains, modal inertias and friction: the verdict and its cause.
-fn analyse(gains: &Gains, modes: [f64; 4], viscous: f64) -> LoopStability {
-    let summary = summarise(gains, &modes, viscous);
+fn analyse(gains: &Gains, modes: [f64; 4], viscous: f64, timing: CommandTiming) -> LoopStability {
+    let summary = summarise(gains, &modes, viscous, timing);
     let verdict = verdict_of(gains, &summary);
     let cause = if verdict == LoopVerdict::Stable {
         None
@@ -371,7 +412,7 @@ fn analyse(gains: &Gains, modes: [f64; 4], viscous: f64) -> LoopStability {
         // Nothing rings: only Kp = 0 makes this not Stable.
         Some(InstabilityCause::NoPositionGain)
     } else {
-        Some(find_cause(gains, &modes, viscous))
+        Some(find_cause(gains, &modes, viscous, timing))
     };
     LoopStability {
         spectral_radius: summary.spectral_radius,
@@ -380,6 +421,7 @@ fn analyse(gains: &Gains, modes: [f64; 4], viscous: f64) -> LoopStability {
         cause,
         modal_inertias_kgm2: modes,
         critical_inertia_kgm2: summary.critical_inertia_kgm2,
+        timing,
     }
 }
 
@@ -400,14 +442,18 @@ struct Summary {
     critical_inertia_kgm2: f64,
 }
 
-fn summarise(gains: &Gains, modes: &[f64; 4], viscous: f64) -> Summary {
+fn summarise(gains: &Gains, modes: &[f64; 4], viscous: f64, timing: CommandTiming) -> Summary {
     let mut out = Summary {
         spectral_radius: 0.0,
         ringing_ratio: 0.0,
         critical_inertia_kgm2: modes[0],
     };
     for &inertia in modes {
-        let e = mode_eigen(&axis_map(gains, inertia, viscous));
+        let map = axis_map(gains, inertia, viscous);
+        let e = match timing {
+            CommandTiming::OnTime => mode_eigen(&map),
+            CommandTiming::OneSampleLate => late_mode_eigen(&map),
+        };
         out.spectral_radius = out.spectral_radius.max(e.spectral_radius);
         if e.ringing_ratio > out.ringing_ratio {
             out.ringing_ratio = e.ringing_ratio;
@@ -426,6 +472,11 @@ struct AxisMap {
     p: f64,
     /// det(M − 1) = Kp·ΔT·g·(1 − E) (≥ 0).
     q: f64,
+    /// 1 − E.
+    one_minus_e: f64,
+    /// M = A − b·kᵀ: the held command's effect b and the feedback k (module docs).
+    input: [f64; 2],
+    feedback: [f64; 2],
 }
 
 /// φ₂(x) = (x − 1 + e^(−x))/x², by its series Σ (−x)ⁿ/(n + 2)! below 0.5.
@@ -462,6 +513,9 @@ fn axis_map(gains: &Gains, inertia: f64, viscous: f64) -> AxisMap {
         ],
         p: -0.5 * (kp_t * g * x_phi2 + one_minus_e * (1.0 + kd * g)),
         q: kp_t * g * one_minus_e,
+        one_minus_e,
+        input: [g * x_phi2, g * one_minus_e],
+        feedback: [kp_t, kd],
     }
 }
 
@@ -496,6 +550,96 @@ fn mode_eigen(map: &AxisMap) -> ModeEigen {
             spectral_radius: log_radius.exp(),
             ringing_ratio: (std::f64::consts::PI * log_radius / angle).min(700.0).exp(),
         }
+    }
+}
+
+/// [`mode_eigen`] for the loop with the command one sample late.
+fn late_mode_eigen(map: &AxisMap) -> ModeEigen {
+    let roots = late_eigenvalues(map);
+    ModeEigen {
+        spectral_radius: roots.iter().fold(0.0, |r, z| r.max(z.modulus())),
+        ringing_ratio: roots.iter().fold(0.0, |r, z| r.max(z.ringing_ratio())),
+    }
+}
+
+/// The three eigenvalues 1 + μ of the loop with the command one sample late:
+/// μ³ + c₂μ² − 2pμ + q = 0, c₂ = 1 + (1 − E) (module docs).
+fn late_eigenvalues(map: &AxisMap) -> [Eigenvalue; 3] {
+    let (c2, c1, c0) = (1.0 + map.one_minus_e, -2.0 * map.p, map.q);
+    let cubic = |mu: f64| ((mu + c2) * mu + c1) * mu + c0;
+    // Every coefficient is ≥ 0, so the cubic is ≥ 0 at 0 and negative at −B: bisect.
+    let (mut lo, mut hi) = (-(1.0 + c2.max(c1).max(c0)), 0.0_f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if cubic(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let real = if c0 == 0.0 { 0.0 } else { 0.5 * (lo + hi) };
+    // μ² + aμ + b is what is left of the cubic once μ − real is divided out.
+    let a = c2 + real;
+    let b = c1 + real * a;
+    cubic_eigenvalues(real, a, b)
+}
+
+/// An eigenvalue z = 1 + μ, μ = re + i·im.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Eigenvalue {
+    mu_re: f64,
+    mu_im: f64,
+}
+
+impl Eigenvalue {
+    fn modulus(&self) -> f64 {
+        (1.0 + self.mu_re).hypot(self.mu_im)
+    }
+
+    /// |z| itself for z real and negative, |z|^(π/|arg z|) for z complex, 0 for z ≥ 0.
+    fn ringing_ratio(&self) -> f64 {
+        let re = 1.0 + self.mu_re;
+        if self.mu_im == 0.0 {
+            if re < 0.0 {
+                -re
+            } else {
+                0.0
+            }
+        } else {
+            let angle = self.mu_im.abs().atan2(re);
+            (std::f64::consts::PI * self.modulus().ln() / angle)
+                .min(700.0)
+                .exp()
+        }
+    }
+}
+
+/// The cubic's real root μ = `real` and the two roots of μ² + aμ + b, as eigenvalues.
+fn cubic_eigenvalues(real: f64, a: f64, b: f64) -> [Eigenvalue; 3] {
+    let on_axis = |mu_re| Eigenvalue { mu_re, mu_im: 0.0 };
+    let half = -0.5 * a;
+    let disc = half * half - b;
+    if disc >= 0.0 {
+        // The root of larger magnitude first; the other is b over it, without cancellation.
+        let big = half + disc.sqrt().copysign(half);
+        let small = if big == 0.0 { 0.0 } else { b / big };
+        [on_axis(real), on_axis(big), on_axis(small)]
+    } else {
+        let im = (-disc).sqrt();
+        [
+            on_axis(real),
+            Eigenvalue {
+                mu_re: half,
+                mu_im: im,
+            },
+            Eigenvalue {
+                mu_re: half,
+                mu_im: -im,
+            },
+        ]
     }
 }
 
@@ -589,8 +733,13 @@ const MAX_STEPS: i32 = 16;
 const BISECTION_STEPS: u32 = 40;
 
 /// The change needing the fewest steps to make the loop stable, with its stable value.
-fn find_cause(gains: &Gains, modes: &[f64; 4], viscous: f64) -> InstabilityCause {
-    let ringing = |g: &Gains| summarise(g, modes, viscous).ringing_ratio;
+fn find_cause(
+    gains: &Gains,
+    modes: &[f64; 4],
+    viscous: f64,
+    timing: CommandTiming,
+) -> InstabilityCause {
+    let ringing = |g: &Gains| summarise(g, modes, viscous, timing).ringing_ratio;
     // (steps, change, last unstable value, first stable value).
     let mut best: Option<(i32, Change, f64, f64)> = None;
     for change in Change::ALL {
@@ -630,6 +779,8 @@ fn find_cause(gains: &Gains, modes: &[f64; 4], viscous: f64) -> InstabilityCause
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const ON_TIME: CommandTiming = CommandTiming::OnTime;
 
     fn gains(kp: f64, kd: f64, kv: f64, dt: f64) -> Gains {
         Gains {
@@ -684,6 +835,93 @@ mod tests {
         }
     }
 
+    /// One sample of the loop with the command one sample late, on (θ, ΔT·θ̇, w): the 3×3 map
+    /// [[A, b], [−kᵀ, 0]] with A = M + b·kᵀ, built from the map's parts, not from the cubic.
+    fn late_step(map: &AxisMap, s: [f64; 3]) -> [f64; 3] {
+        let (m, b, k) = (map.matrix, map.input, map.feedback);
+        let a = |r: usize, c: usize| m[r][c] + b[r] * k[c];
+        [
+            a(0, 0) * s[0] + a(0, 1) * s[1] + b[0] * s[2],
+            a(1, 0) * s[0] + a(1, 1) * s[1] + b[1] * s[2],
+            -(k[0] * s[0] + k[1] * s[1]),
+        ]
+    }
+
+    /// The delayed loop's spectral radius is the growth per sample of its state, found by
+    /// iterating the 3×3 map (power iteration), and its eigenvalues are roots of
+    /// det(z·I − N). Also: the delay turns loops unstable that are stable on time.
+    #[test]
+    fn late_command_eigenvalues_match_the_three_state_map() {
+        for (g, inertia) in [
+            (Gains::PAPER, 0.015),
+            (gains(100.0, 4.0, 11.0, 1e-3), 0.033),
+            (gains(100.0, 2.5, 11.0, 0.01), 0.015),
+            (gains(3000.0, 0.0, 11.0, 1e-3), 0.02),
+            (gains(100.0, 2.5, 1000.0, 1e-3), 0.015),
+        ] {
+            let map = axis_map(&g, inertia, 0.0);
+            let rho = late_mode_eigen(&map).spectral_radius;
+            let (mut s, mut log_growth, n) = ([1.0, 0.3, -0.2], 0.0, 4000);
+            for _ in 0..n {
+                s = late_step(&map, s);
+                let norm = s.iter().map(|v| v * v).sum::<f64>().sqrt();
+                log_growth += norm.ln();
+                s = s.map(|v| v / norm);
+            }
+            let iterated = (log_growth / f64::from(n)).exp();
+            assert!(
+                (iterated - rho).abs() < 2e-3 * rho,
+                "{g:?}: ρ {rho} vs {iterated}"
+            );
+            // det(z·I − N) = 0 at each root, with N's entries.
+            let (m, b, k) = (map.matrix, map.input, map.feedback);
+            let n3 = [
+                [m[0][0] + b[0] * k[0], m[0][1] + b[0] * k[1], b[0]],
+                [m[1][0] + b[1] * k[0], m[1][1] + b[1] * k[1], b[1]],
+                [-k[0], -k[1], 0.0],
+            ];
+            for z in late_eigenvalues(&map) {
+                let zc = (1.0 + z.mu_re, z.mu_im);
+                let mul =
+                    |x: (f64, f64), y: (f64, f64)| (x.0 * y.0 - x.1 * y.1, x.0 * y.1 + x.1 * y.0);
+                let sub = |x: (f64, f64), y: (f64, f64)| (x.0 - y.0, x.1 - y.1);
+                let e = |r: usize, c: usize| {
+                    let v = (-n3[r][c], 0.0);
+                    if r == c {
+                        (v.0 + zc.0, zc.1)
+                    } else {
+                        v
+                    }
+                };
+                let minor = |r0: usize, r1: usize, c0: usize, c1: usize| {
+                    sub(mul(e(r0, c0), e(r1, c1)), mul(e(r0, c1), e(r1, c0)))
+                };
+                let det = sub(
+                    sub(
+                        mul(e(0, 0), minor(1, 2, 1, 2)),
+                        mul(e(0, 1), minor(1, 2, 0, 2)),
+                    ),
+                    (
+                        -mul(e(0, 2), minor(1, 2, 0, 1)).0,
+                        -mul(e(0, 2), minor(1, 2, 0, 1)).1,
+                    ),
+                );
+                assert!(
+                    det.0.hypot(det.1) < 1e-12,
+                    "{g:?}: det(zI − N) = {det:?} at {z:?}"
+                );
+            }
+        }
+        // Kd = 4 at ΔT = 1 ms: stable on time, unstable one sample late (the simulation agrees,
+        // tests/loop_stability.rs).
+        let g = gains(100.0, 4.0, 11.0, 1e-3);
+        let params = Params::default();
+        let on_time = sampled_loop_stability(&g, &params, ON_TIME).unwrap();
+        let late = sampled_loop_stability(&g, &params, CommandTiming::OneSampleLate).unwrap();
+        assert_eq!(on_time.verdict, LoopVerdict::Stable, "{on_time}");
+        assert_eq!(late.verdict, LoopVerdict::Unstable, "{late}");
+    }
+
     #[test]
     fn phi2_series_meets_closed_form() {
         for x in [0.45_f64, 0.5, 0.55] {
@@ -725,7 +963,8 @@ mod tests {
     #[test]
     fn stiff_servo_needs_kd_below_one() {
         // The motor follows the held command at once: θ̇_{k+1} ≈ −Kd·θ̇_k.
-        let at = |kd| axis_loop_stability(&gains(100.0, kd, 1000.0, 1e-3), 0.01, 0.0).unwrap();
+        let at =
+            |kd| axis_loop_stability(&gains(100.0, kd, 1000.0, 1e-3), 0.01, 0.0, ON_TIME).unwrap();
         let unstable = at(1.1);
         assert_eq!(unstable.verdict, LoopVerdict::Unstable);
         assert!(unstable.spectral_radius > 1.0 && unstable.spectral_radius < 1.25);
@@ -740,7 +979,7 @@ mod tests {
 
     #[test]
     fn no_position_gain_is_marginal() {
-        let s = axis_loop_stability(&gains(0.0, 2.5, 11.0, 1e-3), 0.015, 0.0).unwrap();
+        let s = axis_loop_stability(&gains(0.0, 2.5, 11.0, 1e-3), 0.015, 0.0, ON_TIME).unwrap();
         assert_eq!(s.verdict, LoopVerdict::Marginal);
         assert_eq!(s.cause, Some(InstabilityCause::NoPositionGain));
         assert!((s.spectral_radius - 1.0).abs() < 1e-15);
@@ -750,25 +989,25 @@ mod tests {
     fn bad_input_is_a_typed_error() {
         let nan = gains(f64::NAN, 2.5, 11.0, 1e-3);
         assert!(matches!(
-            axis_loop_stability(&nan, 0.01, 0.0),
+            axis_loop_stability(&nan, 0.01, 0.0, ON_TIME),
             Err(StabilityError::Input(ParamsError::NotFinite { .. }))
         ));
         assert!(matches!(
-            axis_loop_stability(&Gains::PAPER, f64::INFINITY, 0.0),
+            axis_loop_stability(&Gains::PAPER, f64::INFINITY, 0.0, ON_TIME),
             Err(StabilityError::Inertia { .. })
         ));
         assert!(matches!(
-            axis_loop_stability(&Gains::PAPER, 0.0, 0.0),
+            axis_loop_stability(&Gains::PAPER, 0.0, 0.0, ON_TIME),
             Err(StabilityError::Inertia { .. })
         ));
         assert!(matches!(
-            axis_loop_stability(&Gains::PAPER, 0.01, -1.0),
+            axis_loop_stability(&Gains::PAPER, 0.01, -1.0, ON_TIME),
             Err(StabilityError::Input(ParamsError::OutOfRange { .. }))
         ));
         let mut params = Params::default();
         params.inertia.motor_inertia_kgm2 = f64::NAN;
         assert!(matches!(
-            sampled_loop_stability(&Gains::PAPER, &params),
+            sampled_loop_stability(&Gains::PAPER, &params, ON_TIME),
             Err(StabilityError::Input(ParamsError::NotFinite { .. }))
         ));
     }
@@ -778,7 +1017,7 @@ mod tests {
     #[test]
     fn modal_inertias_come_from_the_simplified_model() {
         let params = Params::default();
-        let s = sampled_loop_stability(&Gains::PAPER, &params).unwrap();
+        let s = sampled_loop_stability(&Gains::PAPER, &params, ON_TIME).unwrap();
         let robot = Robot::new(params.clone()).unwrap();
         let home = params.geometry.home;
         let theta = robot
