@@ -83,6 +83,7 @@ fn a_late_command_is_in_the_stability_warning() {
     assert!(h.state().settings().computation_delay);
     h.get_by_label_contains("with the command one sample late");
     h.get_by_label_contains("Kd = 4.00 is too large");
+    h.get_by_label_contains("With the command on time, these gains are stable.");
     h.get_by_label("Command one sample late").click();
     h.run_steps(2);
     assert!(h.query_by_label_contains("Unstable: the run").is_none());

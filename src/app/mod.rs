@@ -55,7 +55,7 @@ pub struct H4App {
     /// The control the help pointed at, until this time (egui time, s).
     highlight: Option<(crate::help::Control, f64)>,
     /// The sampled loop's stability for these gains and this payload (dynamic modes).
-    loop_stability: Option<(StabilityInputs, Option<h4_core::LoopStability>)>,
+    loop_stability: Option<(StabilityInputs, Option<crate::ui::StabilityEstimate>)>,
     /// This session's runs, to compare, and whether their table is open.
     runs: crate::run_library::RunLibrary,
     runs_open: bool,
@@ -743,7 +743,7 @@ impl H4App {
     }
 
     /// The sampled loop's stability for the gains set (dynamic modes).
-    fn stability(&self) -> Option<h4_core::LoopStability> {
+    fn stability(&self) -> Option<crate::ui::StabilityEstimate> {
         self.loop_stability.as_ref().and_then(|(_, s)| *s)
     }
 
@@ -764,7 +764,13 @@ impl H4App {
             return;
         }
         let (params, _) = crate::runner::params_and_config(s);
-        let estimate = h4_core::sampled_loop_stability(&s.gains, &params, inputs.timing).ok();
+        let analyse = |timing| h4_core::sampled_loop_stability(&s.gains, &params, timing).ok();
+        let estimate = analyse(inputs.timing).map(|analysis| crate::ui::StabilityEstimate {
+            analysis,
+            stable_on_time: inputs.timing == h4_core::CommandTiming::OnTime
+                || analyse(h4_core::CommandTiming::OnTime)
+                    .is_some_and(|on_time| on_time.verdict == h4_core::LoopVerdict::Stable),
+        });
         self.loop_stability = Some((inputs, estimate));
     }
 
@@ -776,7 +782,7 @@ impl H4App {
             .halt_reason()
             .is_some_and(h4_core::HaltReason::is_instability);
         if unstable {
-            if let Some(cause) = self.stability().and_then(|s| s.cause) {
+            if let Some(cause) = self.stability().and_then(|s| s.analysis.cause) {
                 text.push_str(&format!(". Likely cause: {cause}"));
             }
             text.push_str(

@@ -24,7 +24,7 @@ pub struct ControlsView {
     /// The motors' torque limit (N·m), from the parameters.
     pub max_torque_nm: f64,
     /// The sampled loop's stability for the gains set (None when it could not be estimated).
-    pub stability: Option<h4_core::LoopStability>,
+    pub stability: Option<StabilityEstimate>,
     /// The control to point at (from the help), if any.
     pub highlight: Option<Control>,
     /// The shortest-cycle search, if one was asked for.
@@ -368,11 +368,20 @@ fn gains_rows(ui: &mut egui::Ui, s: &mut Settings, h: Option<Control>) -> bool {
     changed
 }
 
+/// The sampled loop's analysis for the settings, and whether the same gains would be stable
+/// with the command on time (asked only when it is one sample late).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StabilityEstimate {
+    pub analysis: h4_core::LoopStability,
+    pub stable_on_time: bool,
+}
+
 /// A warning before Play when the sampled loop will ring, chatter or diverge.
-fn stability_ui(ui: &mut egui::Ui, stability: Option<&h4_core::LoopStability>) {
-    let Some(st) = stability else {
+fn stability_ui(ui: &mut egui::Ui, stability: Option<&StabilityEstimate>) {
+    let Some(estimate) = stability else {
         return;
     };
+    let st = &estimate.analysis;
     let (colour, verdict) = match st.verdict {
         LoopVerdict::Stable => return,
         LoopVerdict::Marginal => (
@@ -395,6 +404,9 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&h4_core::LoopStability>) {
     if let Some(cause) = &st.cause {
         text.push(' ');
         text.push_str(&crate::app::sentence(&cause.to_string()));
+    }
+    if st.timing == h4_core::CommandTiming::OneSampleLate && estimate.stable_on_time {
+        text.push_str(" With the command on time, these gains are stable.");
     }
     ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
 }

@@ -15,7 +15,7 @@ mod timeline;
 
 pub use controls::{
     control_ui, explained, mode_ui, playback_ui, presets_ui, section, share_ui, transport_ui,
-    ControlsView, PlaybackRects, ShortestCycleView,
+    ControlsView, PlaybackRects, ShortestCycleView, StabilityEstimate,
 };
 pub use fig13::fig13_ui;
 pub use gain_map::{gain_map_ui, short as short_number, GainMapView};
