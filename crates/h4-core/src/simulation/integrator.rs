@@ -60,21 +60,20 @@ fn stage_configuration(
     robot.configuration_turned_from(nearby, theta, pose)
 }
 
-/// θ̈, the pose and the plate twist at a closed configuration; `torque` gives τ from (θ, θ̇).
+/// θ̈ and the plate twist Ẋ at a configuration (closed, or an RK4 stage's) and θ̇; `torque`
+/// gives τ from (θ, θ̇).
 fn acceleration(
     plant: &Plant,
     configuration: &Configuration,
     theta_dot: DVec4,
     torque: &mut impl FnMut(DVec4, DVec4) -> DVec4,
-) -> Result<(DVec4, PlatePose, DVec4), StepFailure> {
-    let theta = configuration.theta;
-    let pose = configuration.pose;
+) -> Result<(DVec4, DVec4), StepFailure> {
     let motion = MotionKinematics::new(configuration, theta_dot).map_err(StepFailure::Singular)?;
-    let tau = torque(theta, theta_dot);
+    let tau = torque(configuration.theta, theta_dot);
     let acc = plant
         .forward_dynamics(&motion, tau, DVec4::ZERO)
         .map_err(StepFailure::Plant)?;
-    Ok((acc, pose, motion.twist))
+    Ok((acc, motion.twist))
 }
 
 /// Advances the plant by `dt_s` with the torque law `torque(θ, θ̇)`.
@@ -120,8 +119,8 @@ fn unclosed_end(
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<Unclosed, StepFailure> {
     let (q0, w0) = (state.theta, state.theta_dot);
-    let (a1, p1, x1) = acceleration(plant, start, w0, &mut torque)?;
-    let x0 = p1.to_vec4();
+    let (a1, x1) = acceleration(plant, start, w0, &mut torque)?;
+    let x0 = start.pose.to_vec4();
     let at = |x: DVec4| PlatePose::from_vec4(x);
     match integrator {
         Integrator::SemiImplicitEuler => {
@@ -139,13 +138,13 @@ fn unclosed_end(
             let h2 = 0.5 * dt_s;
             let w2 = w0 + a1 * h2;
             let c2 = stage_configuration(robot, q0 + w0 * h2, &at(x0 + x1 * h2), start);
-            let (a2, _, x2) = acceleration(plant, &c2, w2, &mut torque)?;
+            let (a2, x2) = acceleration(plant, &c2, w2, &mut torque)?;
             let w3 = w0 + a2 * h2;
             let c3 = stage_configuration(robot, q0 + w2 * h2, &at(x0 + x2 * h2), &c2);
-            let (a3, _, x3) = acceleration(plant, &c3, w3, &mut torque)?;
+            let (a3, x3) = acceleration(plant, &c3, w3, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
             let c4 = stage_configuration(robot, q0 + w3 * dt_s, &at(x0 + x3 * dt_s), &c3);
-            let (a4, _, x4) = acceleration(plant, &c4, w4, &mut torque)?;
+            let (a4, x4) = acceleration(plant, &c4, w4, &mut torque)?;
             Ok(Unclosed {
                 theta: q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0),
                 theta_dot: w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0),
