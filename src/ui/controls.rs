@@ -386,11 +386,11 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&StabilityEstimate>) {
         LoopVerdict::Stable => return,
         LoopVerdict::Marginal => (
             AMBER,
-            "Barely stable: expect ringing, and chatter at the torque limit.",
+            "Barely stable: expect ringing, and chatter at the torque limit",
         ),
         LoopVerdict::Unstable => (
             RED,
-            "Unstable: the run will chatter at the torque limit or diverge.",
+            "Unstable: the run will chatter at the torque limit or diverge",
         ),
     };
     let late = match st.timing {
@@ -398,12 +398,13 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&StabilityEstimate>) {
         h4_core::CommandTiming::OneSampleLate => ", with the command one sample late",
     };
     let mut text = format!(
-        "{verdict} (|λ| = {:.2} per sample{late})",
+        "{verdict} (|λ| = {:.2} per sample{late}).",
         st.spectral_radius
     );
     if let Some(cause) = &st.cause {
         text.push(' ');
         text.push_str(&crate::app::sentence(&cause.to_string()));
+        text.push('.');
     }
     if st.timing == h4_core::CommandTiming::OneSampleLate && estimate.stable_on_time {
         text.push_str(" With the command on time, these gains are stable.");
