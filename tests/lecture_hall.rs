@@ -82,7 +82,7 @@ fn a_late_command_is_in_the_stability_warning() {
     h.run_steps(2);
     assert!(h.state().settings().computation_delay);
     h.get_by_label_contains("with the command one sample late");
-    h.get_by_label_contains("Kd = 4.00 is too large");
+    h.get_by_label_contains("Lower Kd below about 3.2");
     h.get_by_label_contains("With the command on time, these gains are stable.");
     h.get_by_label("Command one sample late").click();
     h.run_steps(2);

@@ -401,15 +401,20 @@ fn stability_ui(ui: &mut egui::Ui, stability: Option<&StabilityEstimate>) {
         "{verdict} (|λ| = {:.2} per sample{late}).",
         st.spectral_radius
     );
+    // The remedy in view, why on hover: the whole sentence would push the panel's last rows
+    // below the fold on a laptop screen.
     if let Some(cause) = &st.cause {
         text.push(' ');
-        text.push_str(&crate::app::sentence(&cause.to_string()));
+        text.push_str(&crate::app::sentence(&cause.remedy()));
         text.push('.');
     }
     if st.timing == h4_core::CommandTiming::OneSampleLate && estimate.stable_on_time {
         text.push_str(" With the command on time, these gains are stable.");
     }
-    ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
+    let label = ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
+    if let Some(cause) = &st.cause {
+        label.on_hover_text(format!("{}.", crate::app::sentence(&cause.explanation())));
+    }
 }
 
 /// The paper's four runs, and the window comparing their torques.

@@ -215,72 +215,101 @@ pub enum InstabilityCause {
     NoSingleChange { kp_times_sample: f64, kd: f64 },
 }
 
-impl fmt::Display for InstabilityCause {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl InstabilityCause {
+    /// What goes wrong, with the numbers.
+    pub fn explanation(&self) -> String {
         let ms = |s: f64| s * 1e3;
         match *self {
             Self::KpTimesSampleTooLarge {
                 kp_per_s,
                 sample_period_s,
-                stable_kp_per_s,
-            } => write!(
-                f,
+                ..
+            } => format!(
                 "Kp·ΔT = {:.2} is too large (Kp = {kp_per_s:.0} s⁻¹, ΔT = {:.1} ms): the position \
-                 loop over-corrects between samples; lower Kp below about {stable_kp_per_s:.0} s⁻¹ \
-                 (Kp·ΔT {:.2}) or shorten ΔT",
+                 loop over-corrects between samples",
                 kp_per_s * sample_period_s,
                 ms(sample_period_s),
-                stable_kp_per_s * sample_period_s,
             ),
             Self::KdTooLargeForSample {
                 kd,
                 sample_period_s,
-                stable_kd,
-            } => write!(
-                f,
+                ..
+            } => format!(
                 "Kd = {kd:.2} is too large for ΔT = {:.1} ms: the velocity feedback overshoots \
-                 within one sample, so the command flips sign from sample to sample; lower Kd \
-                 below about {stable_kd:.2} or shorten ΔT",
+                 within one sample, so the command flips sign from sample to sample",
                 ms(sample_period_s),
             ),
-            Self::KdTooSmall { kd, stable_kd } => write!(
-                f,
-                "Kd = {kd:.2} is too small: the sampled loop is underdamped and rings; raise Kd \
-                 above about {stable_kd:.2}"
-            ),
+            Self::KdTooSmall { kd, .. } => {
+                format!("Kd = {kd:.2} is too small: the sampled loop is underdamped and rings")
+            }
             Self::ServoTooStiffForSample {
                 kv_nm_per_rad_s,
                 sample_period_s,
-                stable_kv_nm_per_rad_s,
-            } => write!(
-                f,
+                ..
+            } => format!(
                 "Kv = {kv_nm_per_rad_s:.1} N·m/(rad/s) is too stiff for ΔT = {:.1} ms: the servo \
-                 overshoots the held command within one sample; lower Kv below about \
-                 {stable_kv_nm_per_rad_s:.1} N·m/(rad/s) or shorten ΔT",
+                 overshoots the held command within one sample",
                 ms(sample_period_s),
             ),
             Self::SamplePeriodTooLong {
-                sample_period_s,
-                stable_sample_period_s,
-            } => write!(
-                f,
-                "ΔT = {:.1} ms is too long for these gains; shorten it below about {:.2} ms",
-                ms(sample_period_s),
-                ms(stable_sample_period_s),
+                sample_period_s, ..
+            } => format!(
+                "ΔT = {:.1} ms is too long for these gains",
+                ms(sample_period_s)
             ),
-            Self::NoPositionGain => f.write_str(
-                "Kp = 0: a position error is never corrected and the arms drift; raise Kp",
-            ),
+            Self::NoPositionGain => {
+                "Kp = 0: a position error is never corrected and the arms drift".to_owned()
+            }
             Self::NoSingleChange {
                 kp_times_sample,
                 kd,
-            } => write!(
-                f,
+            } => format!(
                 "no single change of Kp, Kd, Kv or ΔT within range is enough (Kp·ΔT = \
-                 {kp_times_sample:.2}, Kd = {kd:.2}); lower Kp·ΔT and bring Kd towards 1 together, \
-                 or shorten ΔT"
+                 {kp_times_sample:.2}, Kd = {kd:.2})"
             ),
         }
+    }
+
+    /// What to change, in a few words: "lower Kd below about 3.20 or shorten ΔT".
+    pub fn remedy(&self) -> String {
+        match *self {
+            Self::KpTimesSampleTooLarge {
+                sample_period_s,
+                stable_kp_per_s,
+                ..
+            } => format!(
+                "lower Kp below about {stable_kp_per_s:.0} s⁻¹ (Kp·ΔT {:.2}) or shorten ΔT",
+                stable_kp_per_s * sample_period_s,
+            ),
+            Self::KdTooLargeForSample { stable_kd, .. } => {
+                format!("lower Kd below about {stable_kd:.2} or shorten ΔT")
+            }
+            Self::KdTooSmall { stable_kd, .. } => format!("raise Kd above about {stable_kd:.2}"),
+            Self::ServoTooStiffForSample {
+                stable_kv_nm_per_rad_s,
+                ..
+            } => format!(
+                "lower Kv below about {stable_kv_nm_per_rad_s:.1} N·m/(rad/s) or shorten ΔT"
+            ),
+            Self::SamplePeriodTooLong {
+                stable_sample_period_s,
+                ..
+            } => format!(
+                "shorten ΔT below about {:.2} ms",
+                stable_sample_period_s * 1e3
+            ),
+            Self::NoPositionGain => "raise Kp".to_owned(),
+            Self::NoSingleChange { .. } => {
+                "lower Kp·ΔT and bring Kd towards 1 together, or shorten ΔT".to_owned()
+            }
+        }
+    }
+}
+
+impl fmt::Display for InstabilityCause {
+    /// The explanation and the remedy: "Kd = 4.00 is too large …; lower Kd below about …".
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}; {}", self.explanation(), self.remedy())
     }
 }
 
