@@ -2,7 +2,7 @@
 //! read max motor error and peak torque as two heat maps (unstable cells marked, the paper's
 //! and the current gains ringed), click a cell to run its gains.
 
-use egui::{Color32, Pos2, Rect, Sense, Stroke};
+use egui::{Align2, Color32, Pos2, Rect, Sense, Stroke};
 use h4_core::Gains;
 
 use crate::command::Command;
@@ -336,7 +336,7 @@ fn mark(
     painter.circle_stroke(at, 6.0, Stroke::new(2.0, colour));
     painter.text(
         at + egui::vec2(8.0, -8.0),
-        egui::Align2::LEFT_BOTTOM,
+        Align2::LEFT_BOTTOM,
         text,
         egui::FontId::proportional(12.0),
         colour,
@@ -361,49 +361,26 @@ fn axes_labels(painter: &egui::Painter, grid: Rect, spec: &MapSpec) {
     let (x0, x1) = spec.x_span;
     let (y0, y1) = spec.y_span;
     let below = grid.max.y + 2.0;
-    painter.text(
-        Pos2::new(grid.min.x, below),
-        egui::Align2::LEFT_TOP,
-        short(x0),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        Pos2::new(grid.max.x, below),
-        egui::Align2::RIGHT_TOP,
-        short(x1),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        Pos2::new(grid.center().x, below + 13.0),
-        egui::Align2::CENTER_TOP,
-        spec.x.label(),
-        font.clone(),
-        grey,
-    );
     let left = grid.min.x - 3.0;
-    painter.text(
-        Pos2::new(left, grid.max.y),
-        egui::Align2::RIGHT_BOTTOM,
-        short(y0),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        Pos2::new(left, grid.min.y),
-        egui::Align2::RIGHT_TOP,
-        short(y1),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        Pos2::new(left, grid.center().y),
-        egui::Align2::RIGHT_CENTER,
-        spec.y.label(),
-        font,
-        grey,
-    );
+    let labels = [
+        (Pos2::new(grid.min.x, below), Align2::LEFT_TOP, short(x0)),
+        (Pos2::new(grid.max.x, below), Align2::RIGHT_TOP, short(x1)),
+        (
+            Pos2::new(grid.center().x, below + 13.0),
+            Align2::CENTER_TOP,
+            spec.x.label().to_owned(),
+        ),
+        (Pos2::new(left, grid.max.y), Align2::RIGHT_BOTTOM, short(y0)),
+        (Pos2::new(left, grid.min.y), Align2::RIGHT_TOP, short(y1)),
+        (
+            Pos2::new(left, grid.center().y),
+            Align2::RIGHT_CENTER,
+            spec.y.label().to_owned(),
+        ),
+    ];
+    for (pos, align, text) in labels {
+        painter.text(pos, align, text, font.clone(), grey);
+    }
 }
 
 fn legend_ui(ui: &mut egui::Ui) {

@@ -48,18 +48,6 @@ pub enum StepFailure {
     Plant(#[from] PlantError),
 }
 
-/// The configuration at an RK4 stage (θ, X), not closed: X is integrated with θ (Ẋ = Jθ̇),
-/// so it leaves the closure (eq. 1) only by the method's truncation error, and the step's end
-/// is closed again. The arms and joint offsets are turned from `nearby`'s.
-fn stage_configuration(
-    robot: &Robot,
-    theta: DVec4,
-    pose: &PlatePose,
-    nearby: &Configuration,
-) -> Configuration {
-    robot.configuration_turned_from(nearby, theta, pose)
-}
-
 /// θ̈ and the plate twist Ẋ at a configuration (closed, or an RK4 stage's) and θ̇; `torque`
 /// gives τ from (θ, θ̇).
 fn acceleration(
@@ -134,16 +122,21 @@ fn unclosed_end(
         }
         Integrator::Rk4 => {
             // RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇: the closure is invariant under this flow,
-            // so the stages need no forward kinematics.
+            // so a stage's (θ, X) leaves it only by the method's truncation error and needs no
+            // forward kinematics; its arms and joint offsets are turned from the stage before.
+            // The step's end is closed again.
+            let stage = |theta, x, nearby: &Configuration| {
+                robot.configuration_turned_from(nearby, theta, &at(x))
+            };
             let h2 = 0.5 * dt_s;
             let w2 = w0 + a1 * h2;
-            let c2 = stage_configuration(robot, q0 + w0 * h2, &at(x0 + x1 * h2), start);
+            let c2 = stage(q0 + w0 * h2, x0 + x1 * h2, start);
             let (a2, x2) = acceleration(plant, &c2, w2, &mut torque)?;
             let w3 = w0 + a2 * h2;
-            let c3 = stage_configuration(robot, q0 + w2 * h2, &at(x0 + x2 * h2), &c2);
+            let c3 = stage(q0 + w2 * h2, x0 + x2 * h2, &c2);
             let (a3, x3) = acceleration(plant, &c3, w3, &mut torque)?;
             let w4 = w0 + a3 * dt_s;
-            let c4 = stage_configuration(robot, q0 + w3 * dt_s, &at(x0 + x3 * dt_s), &c3);
+            let c4 = stage(q0 + w3 * dt_s, x0 + x3 * dt_s, &c3);
             let (a4, x4) = acceleration(plant, &c4, w4, &mut torque)?;
             Ok(Unclosed {
                 theta: q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0),

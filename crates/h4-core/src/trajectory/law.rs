@@ -32,6 +32,13 @@ impl MotionLaw {
         }
     }
 
+    /// A trapezoidal law's acceleration share, held to [`Self::ACCEL_FRACTION_RANGE`]: a share
+    /// out of range, which [`Self::validate`] refuses, is evaluated as the nearest in range.
+    fn accel_share(accel_fraction: f64) -> f64 {
+        let range = Self::ACCEL_FRACTION_RANGE;
+        accel_fraction.clamp(*range.start(), *range.end())
+    }
+
     /// (s, ds/dτ, d²s/dτ²) at τ, clamped to [0, 1].
     pub fn eval(&self, tau: f64) -> (f64, f64, f64) {
         let t = tau.clamp(0.0, 1.0);
@@ -51,10 +58,7 @@ impl MotionLaw {
                 (t - s / TAU, 1.0 - c, TAU * s)
             }
             Self::TrapezoidalVelocity { accel_fraction } => {
-                let a = accel_fraction.clamp(
-                    *Self::ACCEL_FRACTION_RANGE.start(),
-                    *Self::ACCEL_FRACTION_RANGE.end(),
-                );
+                let a = Self::accel_share(accel_fraction);
                 let v = 1.0 / (1.0 - a);
                 let acc = v / a;
                 if t < a {
@@ -75,11 +79,7 @@ impl MotionLaw {
             Self::Quintic => 1.875,
             Self::Cycloidal => 2.0,
             Self::TrapezoidalVelocity { accel_fraction } => {
-                1.0 / (1.0
-                    - accel_fraction.clamp(
-                        *Self::ACCEL_FRACTION_RANGE.start(),
-                        *Self::ACCEL_FRACTION_RANGE.end(),
-                    ))
+                1.0 / (1.0 - Self::accel_share(accel_fraction))
             }
         }
     }
