@@ -3,7 +3,7 @@
 //! marked unstable. Computed a slice at a time within a frame's budget
 //! ([`h4_core::CycleRun`]), so the UI never freezes; cancelled at any time.
 
-use h4_core::{CycleRun, Gains, Metrics};
+use h4_core::{CycleRun, Gains, Metrics, ReachCache};
 
 use crate::settings::Settings;
 
@@ -216,6 +216,8 @@ pub struct GainMap {
     cells: Vec<Option<CellResult>>,
     /// The cell being run, and its run.
     running: Option<(usize, CycleRun)>,
+    /// Every cell runs the same cycle on the same robot: its reach is checked once.
+    reach: ReachCache,
     next: usize,
     /// Wall time spent computing (s).
     pub busy_s: f64,
@@ -237,6 +239,7 @@ impl GainMap {
             spec,
             base: settings.clone(),
             running: None,
+            reach: ReachCache::default(),
             next: 0,
             busy_s: 0.0,
             started: web_time::Instant::now(),
@@ -324,7 +327,8 @@ impl GainMap {
             })
             .and_then(|cycle| {
                 let (params, config) = crate::runner::params_and_config(&settings);
-                CycleRun::new(params, config, cycle).map_err(|e| crate::error::describe(&e))
+                CycleRun::new_cached(params, config, cycle, &mut self.reach)
+                    .map_err(|e| crate::error::describe(&e))
             });
         match started {
             Ok(run) => self.running = Some((index, run)),

@@ -4,8 +4,8 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use h4_core::{
-    run_cycle_outcome, run_cycle_recorded, AdeptCycle, ControllerKind, ErrorChain, Gains, Metrics,
-    Params, PlantStep, SimConfig, SimError, StepRecord,
+    run_cycle_outcome_cached, run_cycle_recorded, AdeptCycle, ControllerKind, ErrorChain, Gains,
+    Metrics, Params, PlantStep, ReachCache, SimConfig, SimError, StepRecord,
 };
 use serde::Serialize;
 
@@ -145,9 +145,21 @@ pub fn simulate_outcome(
     cycle: AdeptCycle,
     on_record: impl FnMut(&StepRecord),
 ) -> anyhow::Result<(Summary, Option<SimError>)> {
+    simulate_outcome_cached(params, config, cycle, &mut ReachCache::default(), on_record)
+}
+
+/// [`simulate_outcome`], the cycle's reachability check skipped when `cache` passed it (a
+/// sweep's rows differ only in their gains).
+pub fn simulate_outcome_cached(
+    params: Params,
+    config: SimConfig,
+    cycle: AdeptCycle,
+    cache: &mut ReachCache,
+    on_record: impl FnMut(&StepRecord),
+) -> anyhow::Result<(Summary, Option<SimError>)> {
     let plant_dt_s = config.plant_dt_s(&params);
     let start = std::time::Instant::now();
-    let outcome = run_cycle_outcome(params, config, cycle, on_record)?;
+    let outcome = run_cycle_outcome_cached(params, config, cycle, cache, on_record)?;
     let wall_s = start.elapsed().as_secs_f64();
     let summary = Summary::new(
         &config,

@@ -3,12 +3,12 @@
 use std::io::IsTerminal;
 
 use anyhow::Context;
-use h4_core::{AdeptCycle, Gains, Params, ParamsError, PlantStep, SimConfig};
+use h4_core::{AdeptCycle, Gains, Params, ParamsError, PlantStep, ReachCache, SimConfig};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::run::{config_with, simulate_outcome, Summary};
+use super::run::{config_with, simulate_outcome_cached, Summary};
 use crate::cli::SweepArgs;
 use crate::output::print_out;
 
@@ -212,10 +212,11 @@ pub fn sweep(params: &Params, args: &SweepArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
 
     let bar = progress_bar(configs.len() as u64);
+    // Every row runs the same cycle on the same robot: each worker checks its reach once.
     let rows = configs
         .par_iter()
-        .map(|config| {
-            let row = run_row(params, *config, cycle);
+        .map_with(ReachCache::default(), |cache, config| {
+            let row = run_row(params, *config, cycle, cache);
             bar.inc(1);
             row
         })
@@ -229,10 +230,15 @@ pub fn sweep(params: &Params, args: &SweepArgs) -> anyhow::Result<()> {
     }
 }
 
-fn run_row(params: &Params, config: SimConfig, cycle: AdeptCycle) -> anyhow::Result<Row> {
+fn run_row(
+    params: &Params,
+    config: SimConfig,
+    cycle: AdeptCycle,
+    cache: &mut ReachCache,
+) -> anyhow::Result<Row> {
     let g = config.gains;
-    let (summary, _) =
-        simulate_outcome(params.clone(), config, cycle, |_| {}).with_context(|| gains_label(&g))?;
+    let (summary, _) = simulate_outcome_cached(params.clone(), config, cycle, cache, |_| {})
+        .with_context(|| gains_label(&g))?;
     Ok(Row {
         kp: g.kp_per_s,
         kd: g.kd,

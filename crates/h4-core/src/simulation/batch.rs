@@ -1,6 +1,6 @@
 //! A batch run of one Adept cycle, as in the paper's figures, at once or a slice at a time.
 
-use super::{Metrics, SimConfig, SimError, Simulation, StepRecord};
+use super::{Metrics, ReachCache, SimConfig, SimError, Simulation, StepRecord};
 use crate::params::Params;
 use crate::trajectory::{AdeptCycle, PlateTrajectory};
 
@@ -48,9 +48,21 @@ pub fn run_cycle_outcome(
     params: Params,
     config: SimConfig,
     cycle: AdeptCycle,
+    on_record: impl FnMut(&StepRecord),
+) -> Result<CycleOutcome, SimError> {
+    run_cycle_outcome_cached(params, config, cycle, &mut ReachCache::default(), on_record)
+}
+
+/// [`run_cycle_outcome`], the cycle's reachability check skipped when `cache` passed it for
+/// the same robot geometry, limits and working mode (runs that differ in their gains).
+pub fn run_cycle_outcome_cached(
+    params: Params,
+    config: SimConfig,
+    cycle: AdeptCycle,
+    cache: &mut ReachCache,
     mut on_record: impl FnMut(&StepRecord),
 ) -> Result<CycleOutcome, SimError> {
-    let mut run = CycleRun::new(params, config, cycle)?;
+    let mut run = CycleRun::new_cached(params, config, cycle, cache)?;
     on_record(run.simulation().last_record());
     loop {
         if let Some(outcome) = run.advance(usize::MAX, &mut on_record) {
@@ -72,8 +84,19 @@ pub struct CycleRun {
 impl CycleRun {
     /// A run from rest at the cycle's first point; refused as [`run_cycle_outcome`] refuses.
     pub fn new(params: Params, config: SimConfig, cycle: AdeptCycle) -> Result<Self, SimError> {
+        Self::new_cached(params, config, cycle, &mut ReachCache::default())
+    }
+
+    /// [`Self::new`], the cycle's reachability check skipped when `cache` passed it for the
+    /// same robot geometry, limits and working mode ([`Simulation::new_cached`]).
+    pub fn new_cached(
+        params: Params,
+        config: SimConfig,
+        cycle: AdeptCycle,
+        cache: &mut ReachCache,
+    ) -> Result<Self, SimError> {
         cycle.validate()?;
-        let sim = Simulation::new(params, config, PlateTrajectory::Adept(cycle))?;
+        let sim = Simulation::new_cached(params, config, PlateTrajectory::Adept(cycle), cache)?;
         // Both validated: Tc ≤ AdeptCycle::MAX_CYCLE_TIME_S, dt in SimConfig::PLANT_STEP_RANGE_S.
         let steps_left = (cycle.cycle_time_s() / sim.plant_dt_s()).round() as usize;
         Ok(Self {

@@ -7,10 +7,11 @@ use super::config::SimConfig;
 use super::error::{HaltReason, SimError};
 use super::integrator::{integrate_from, PlantState};
 use super::interpolation::JointInterpolant;
+use super::reach::{check_reachable, ReachCache};
 use super::StepRecord;
 use crate::control::{servo_torque, velocity_command, ControllerInput, ControllerKind};
 use crate::dynamics::{Plant, SimplifiedModel};
-use crate::kinematics::{Configuration, Robot, WorkingMode};
+use crate::kinematics::{Configuration, Robot};
 use crate::params::Params;
 use crate::pose::PlatePose;
 use crate::trajectory::{CartesianSample, JointReference, PlateTrajectory, PointToPoint};
@@ -26,8 +27,6 @@ const STOP_OVERTRAVEL_RAD: f64 = 0.1;
 const HALT_PARALLEL_RATIO: f64 = 2e-4;
 /// The run stops when a leg's serial margin falls below this (targets need 0.02).
 const HALT_SERIAL_MARGIN: f64 = 0.005;
-/// Points checked along a trajectory before it is accepted.
-const REACH_CHECK_SAMPLES: usize = 400;
 
 /// A running simulation of the H4 under one of the paper's controllers.
 #[derive(Clone, Debug)]
@@ -65,9 +64,30 @@ impl Simulation {
         config: SimConfig,
         trajectory: PlateTrajectory,
     ) -> Result<Self, SimError> {
+        Self::new_cached(params, config, trajectory, &mut ReachCache::default())
+    }
+
+    /// [`Self::new`], its reachability check skipped when `cache` passed this trajectory
+    /// for the same robot geometry, limits and working mode.
+    pub fn new_cached(
+        params: Params,
+        config: SimConfig,
+        trajectory: PlateTrajectory,
+        cache: &mut ReachCache,
+    ) -> Result<Self, SimError> {
         let robot = Robot::new(params)?;
         let plant_dt_s = config.validate(robot.params())?;
-        check_reachable(&robot, &trajectory, config.working_mode)?;
+        cache.check(&robot, &trajectory, config.working_mode)?;
+        Self::start(robot, config, plant_dt_s, trajectory)
+    }
+
+    /// At rest at the first point of a trajectory found reachable.
+    fn start(
+        robot: Robot,
+        config: SimConfig,
+        plant_dt_s: f64,
+        trajectory: PlateTrajectory,
+    ) -> Result<Self, SimError> {
         let start = robot
             .joint_reference(&trajectory.sample(0.0), config.working_mode)
             .map_err(|source| SimError::Unreachable { t_s: 0.0, source })?;
@@ -223,6 +243,15 @@ impl Simulation {
         self.trajectory.sample(t_s - self.trajectory_start_s)
     }
 
+    /// Xd now: the next sample's reference when this is its instant (a plant step of ΔT),
+    /// else sampled from the trajectory.
+    fn desired_pose_now(&self) -> PlatePose {
+        match &self.next_reference {
+            Some((t_s, r)) if (t_s - self.time_s).abs() < 0.5 * self.plant_dt_s => r.plate.pose,
+            _ => self.desired_at(self.time_s).pose,
+        }
+    }
+
     fn reference_at(&self, t_s: f64) -> Result<JointReference, SimError> {
         self.robot
             .joint_reference(&self.desired_at(t_s), self.config.working_mode)
@@ -348,7 +377,7 @@ impl Simulation {
         .map_err(|e| halted(self.time_s + dt, e.into()))?;
         self.time_s += dt;
         self.state = next;
-        let pose_d = self.desired_at(self.time_s).pose;
+        let pose_d = self.desired_pose_now();
         let interpolated = self.reference_segment.and_then(|seg| seg.eval(self.time_s));
         let (theta_d, theta_dot_d) = match interpolated {
             Some(d) => d,
@@ -457,29 +486,4 @@ fn rest_record(state: &PlantState) -> StepRecord {
         over_speed: [false; 4],
         closure_error_m: 0.0,
     }
-}
-
-/// Checks that the trajectory stays reachable, sampled finely over one pass.
-fn check_reachable(
-    robot: &Robot,
-    trajectory: &PlateTrajectory,
-    mode: WorkingMode,
-) -> Result<(), SimError> {
-    let duration = trajectory.duration_s();
-    let n = if duration > 0.0 {
-        REACH_CHECK_SAMPLES
-    } else {
-        0
-    };
-    for k in 0..=n {
-        let t_s = if n == 0 {
-            0.0
-        } else {
-            duration * k as f64 / n as f64
-        };
-        robot
-            .trackable_configuration(&trajectory.sample(t_s).pose, mode)
-            .map_err(|source| SimError::Unreachable { t_s, source })?;
-    }
-    Ok(())
 }
