@@ -1,11 +1,12 @@
-//! A reachability check kept in a `ReachCache` is reused only for the same cycle on the same
-//! robot (each case below starts reachable at t = 0, so only the check can refuse it), and a
-//! run that reuses it is the same run.
+//! A reachability check kept in a `ReachCache` is not reused for other limits or another
+//! cycle (the start's own joint reference, which leaves the physical limits out, accepts each
+//! case below, so only the check can refuse it), and a run that reuses it is the same run.
+//! That the check is skipped for its key is a unit test in `simulation/reach.rs`.
 #![allow(clippy::unwrap_used)]
 
 use h4_core::{
-    run_cycle_outcome, run_cycle_outcome_cached, AdeptCycle, Params, ReachCache, SimConfig,
-    SimError,
+    run_cycle_outcome, run_cycle_outcome_cached, AdeptCycle, LimitViolation, Params, ReachCache,
+    ReferenceError, SimConfig, SimError,
 };
 
 fn start(
@@ -29,15 +30,28 @@ fn a_kept_check_is_not_reused_for_other_limits_or_another_cycle() {
     stiff_joints.limits.ball_joint_max_tilt_rad = 10f64.to_radians();
     let refused = start(&stiff_joints, SimConfig::default(), cycle, &mut cache);
     assert!(
-        matches!(refused, Err(SimError::Unreachable { .. })),
+        matches!(
+            refused,
+            Err(SimError::Unreachable {
+                source: ReferenceError::Limit(LimitViolation::BallJointTilt { .. }),
+                ..
+            })
+        ),
         "{refused:?}"
     );
 
-    // A cycle turning the plate to 89° comes too close to the parallel singularity.
+    // Turning the plate to 89° on the way, a rod hits a lateral bar (the run, if it started,
+    // would halt at the parallel singularity).
     let turned = AdeptCycle::with_rotation(0.84, 89f64.to_radians()).unwrap();
     let refused = start(&params, SimConfig::default(), turned, &mut cache);
     assert!(
-        matches!(refused, Err(SimError::Unreachable { .. })),
+        matches!(
+            refused,
+            Err(SimError::Unreachable {
+                source: ReferenceError::Limit(LimitViolation::RodHitsLateralBar { .. }),
+                ..
+            })
+        ),
         "{refused:?}"
     );
 }

@@ -3,7 +3,9 @@
 use std::io::IsTerminal;
 
 use anyhow::Context;
-use h4_core::{AdeptCycle, Gains, Params, ParamsError, PlantStep, ReachCache, SimConfig};
+use h4_core::{
+    AdeptCycle, Gains, Params, ParamsError, PlantStep, PlateTrajectory, ReachCache, SimConfig,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -212,10 +214,15 @@ pub fn sweep(params: &Params, args: &SweepArgs) -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
 
     let bar = progress_bar(configs.len() as u64);
-    // Every row runs the same cycle on the same robot: each worker checks its reach once.
+    // Every row runs the same cycle on the same robot in the same working mode: checked once
+    // here, every row's run skips the check.
+    let mut reach = ReachCache::default();
+    if let Some(first) = configs.first() {
+        reach.check(params, &PlateTrajectory::Adept(cycle), first.working_mode)?;
+    }
     let rows = configs
         .par_iter()
-        .map_with(ReachCache::default(), |cache, config| {
+        .map_with(reach, |cache, config| {
             let row = run_row(params, *config, cycle, cache);
             bar.inc(1);
             row

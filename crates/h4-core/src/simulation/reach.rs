@@ -3,15 +3,15 @@
 
 use super::SimError;
 use crate::kinematics::{Robot, WorkingMode};
-use crate::params::{Geometry, Limits};
+use crate::params::{Geometry, Limits, Params};
 use crate::trajectory::PlateTrajectory;
 
 /// Points checked along a trajectory before it is accepted.
 const REACH_CHECK_SAMPLES: usize = 400;
 
-/// The last trajectory found within reach, with what its check read: the robot's geometry and
-/// limits and the working mode. Runs that differ only in what the check does not read (gains,
-/// masses, friction, the controller) skip it: a gain map's cells, a sweep's rows.
+/// The last trajectory found within reach, keyed on the robot's geometry and limits and the
+/// working mode it was checked for. Runs that differ only in what is not in the key (gains,
+/// masses, friction, the controller) skip the check: a gain map's cells, a sweep's rows.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ReachCache(Option<Checked>);
 
@@ -24,9 +24,21 @@ struct Checked {
 }
 
 impl ReachCache {
+    /// Checks `trajectory` for the robot of `params` in `mode` (skipped as
+    /// [`Simulation::new_cached`](super::Simulation::new_cached) skips it), so that runs
+    /// started from this cache do not check it again.
+    pub fn check(
+        &mut self,
+        params: &Params,
+        trajectory: &PlateTrajectory,
+        mode: WorkingMode,
+    ) -> Result<(), SimError> {
+        self.check_for(&Robot::new(params.clone())?, trajectory, mode)
+    }
+
     /// [`check_reachable`], unless the last trajectory this cache passed is `trajectory` for the
     /// same geometry, limits and mode.
-    pub(crate) fn check(
+    pub(crate) fn check_for(
         &mut self,
         robot: &Robot,
         trajectory: &PlateTrajectory,
@@ -75,4 +87,67 @@ pub(crate) fn check_reachable(
             .map_err(|source| SimError::Unreachable { t_s, source })?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::Branch;
+    use crate::trajectory::AdeptCycle;
+
+    /// A cache seeded as if it had passed a cycle that is out of reach (turned to 89°: a rod
+    /// hits a lateral bar on the way) skips the check for exactly that key, and runs it,
+    /// refusing the cycle, when any one part of the key differs.
+    #[test]
+    fn the_check_is_skipped_for_its_key_only() {
+        let params = Params::default();
+        let robot = Robot::new(params.clone()).unwrap();
+        let out_of_reach = |deg: f64| {
+            PlateTrajectory::Adept(AdeptCycle::with_rotation(0.84, deg.to_radians()).unwrap())
+        };
+        let mode = WorkingMode::ELBOW_OUT;
+        let seeded = ReachCache(Some(Checked {
+            trajectory: out_of_reach(89.0),
+            mode,
+            geometry: params.geometry.clone(),
+            limits: params.limits.clone(),
+        }));
+        let refused =
+            |result: Result<(), SimError>| matches!(result, Err(SimError::Unreachable { .. }));
+        assert_eq!(
+            seeded.clone().check_for(&robot, &out_of_reach(89.0), mode),
+            Ok(())
+        );
+        assert!(refused(seeded.clone().check_for(
+            &robot,
+            &out_of_reach(88.0),
+            mode
+        )));
+        let mut other_mode = mode;
+        other_mode.0[0] = Branch::ElbowIn;
+        assert!(refused(seeded.clone().check_for(
+            &robot,
+            &out_of_reach(89.0),
+            other_mode
+        )));
+        let mut longer_rods = params.clone();
+        longer_rods.geometry.rod_length_m += 1e-3;
+        assert!(refused(seeded.clone().check(
+            &longer_rods,
+            &out_of_reach(89.0),
+            mode
+        )));
+        let mut wider_stops = params.clone();
+        wider_stops.limits.arm_max_rad += 1e-3;
+        assert!(refused(seeded.clone().check(
+            &wider_stops,
+            &out_of_reach(89.0),
+            mode
+        )));
+        assert!(refused(ReachCache::default().check_for(
+            &robot,
+            &out_of_reach(89.0),
+            mode
+        )));
+    }
 }

@@ -77,7 +77,7 @@ impl Simulation {
     ) -> Result<Self, SimError> {
         let robot = Robot::new(params)?;
         let plant_dt_s = config.validate(robot.params())?;
-        cache.check(&robot, &trajectory, config.working_mode)?;
+        cache.check_for(&robot, &trajectory, config.working_mode)?;
         Self::start(robot, config, plant_dt_s, trajectory)
     }
 
@@ -243,7 +243,8 @@ impl Simulation {
         self.trajectory.sample(t_s - self.trajectory_start_s)
     }
 
-    /// Xd now: the next sample's reference when this is its instant (a plant step of ΔT),
+    /// Xd now: from the reference computed for the next sample instant when this step ends on
+    /// it (every step when the plant step is ΔT, the last of each sample period otherwise),
     /// else sampled from the trajectory.
     fn desired_pose_now(&self) -> PlatePose {
         match &self.next_reference {
