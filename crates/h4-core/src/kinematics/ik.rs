@@ -240,9 +240,12 @@ fn fmt_length(m: f64) -> String {
     }
 }
 
-/// Wraps an angle into (−π, π].
+/// Wraps an angle into (−π, π] (returned as it is when already there: no remainder to take).
 pub(crate) fn wrap_angle(a: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
+    if a > -PI && a <= PI {
+        return a;
+    }
     let w = a.rem_euclid(TAU);
     if w > PI {
         w - TAU

@@ -57,6 +57,15 @@ pub enum PlateTrajectory {
     Move(PointToPoint),
 }
 
+/// t within the cycle [0, T): t itself during the first pass (no remainder to take).
+fn time_in_cycle(t_s: f64, cycle_time_s: f64) -> f64 {
+    if (0.0..cycle_time_s).contains(&t_s) {
+        t_s
+    } else {
+        t_s.rem_euclid(cycle_time_s)
+    }
+}
+
 impl PlateTrajectory {
     /// Length of one pass (a cycle, a move; zero for a hold).
     pub fn duration_s(&self) -> f64 {
@@ -71,7 +80,7 @@ impl PlateTrajectory {
     pub fn sample(&self, t_s: f64) -> CartesianSample {
         match self {
             Self::Hold(p) => CartesianSample::at_rest(*p),
-            Self::Adept(a) => a.sample(t_s.rem_euclid(a.cycle_time_s())),
+            Self::Adept(a) => a.sample(time_in_cycle(t_s, a.cycle_time_s())),
             Self::Move(m) => m.sample(t_s),
         }
     }
