@@ -101,7 +101,6 @@ mod tests {
     #[test]
     fn the_check_is_skipped_for_its_key_only() {
         let params = Params::default();
-        let robot = Robot::new(params.clone()).unwrap();
         let out_of_reach = |deg: f64| {
             PlateTrajectory::Adept(AdeptCycle::with_rotation(0.84, deg.to_radians()).unwrap())
         };
@@ -112,42 +111,28 @@ mod tests {
             geometry: params.geometry.clone(),
             limits: params.limits.clone(),
         }));
-        let refused =
-            |result: Result<(), SimError>| matches!(result, Err(SimError::Unreachable { .. }));
-        assert_eq!(
-            seeded.clone().check_for(&robot, &out_of_reach(89.0), mode),
-            Ok(())
-        );
-        assert!(refused(seeded.clone().check_for(
-            &robot,
-            &out_of_reach(88.0),
-            mode
-        )));
+        let check = |params: &Params, degrees: f64, mode: WorkingMode| {
+            seeded.clone().check(params, &out_of_reach(degrees), mode)
+        };
+        assert_eq!(check(&params, 89.0, mode), Ok(()));
         let mut other_mode = mode;
         other_mode.0[0] = Branch::ElbowIn;
-        assert!(refused(seeded.clone().check_for(
-            &robot,
-            &out_of_reach(89.0),
-            other_mode
-        )));
         let mut longer_rods = params.clone();
         longer_rods.geometry.rod_length_m += 1e-3;
-        assert!(refused(seeded.clone().check(
-            &longer_rods,
-            &out_of_reach(89.0),
-            mode
-        )));
         let mut wider_stops = params.clone();
         wider_stops.limits.arm_max_rad += 1e-3;
-        assert!(refused(seeded.clone().check(
-            &wider_stops,
-            &out_of_reach(89.0),
-            mode
-        )));
-        assert!(refused(ReachCache::default().check_for(
-            &robot,
-            &out_of_reach(89.0),
-            mode
-        )));
+        let unseeded = ReachCache::default().check(&params, &out_of_reach(89.0), mode);
+        for (case, result) in [
+            ("another trajectory", check(&params, 88.0, mode)),
+            ("another working mode", check(&params, 89.0, other_mode)),
+            ("another geometry", check(&longer_rods, 89.0, mode)),
+            ("other limits", check(&wider_stops, 89.0, mode)),
+            ("no cache", unseeded),
+        ] {
+            assert!(
+                matches!(result, Err(SimError::Unreachable { .. })),
+                "{case}: {result:?}"
+            );
+        }
     }
 }

@@ -248,9 +248,15 @@ impl Simulation {
     /// else sampled from the trajectory.
     fn desired_pose_now(&self) -> PlatePose {
         match &self.next_reference {
-            Some((t_s, r)) if (t_s - self.time_s).abs() < 0.5 * self.plant_dt_s => r.plate.pose,
+            Some((t_s, r)) if self.is_now(*t_s) => r.plate.pose,
             _ => self.desired_at(self.time_s).pose,
         }
+    }
+
+    /// Whether the instant `t_s` is the clock's now: they may differ by rounding only, well
+    /// under half a step.
+    fn is_now(&self, t_s: f64) -> bool {
+        (t_s - self.time_s).abs() < 0.5 * self.plant_dt_s
     }
 
     fn reference_at(&self, t_s: f64) -> Result<JointReference, SimError> {
@@ -262,10 +268,9 @@ impl Simulation {
     /// Samples the controller at the current time and holds its command.
     fn sample_controller(&mut self) -> Result<(), SimError> {
         let gains = self.config.gains;
-        // The previous sample computed this instant's reference; the clock may differ from
-        // that instant by rounding only (well under half a step).
+        // The previous sample computed this instant's reference.
         let now = match self.next_reference.take() {
-            Some((t_s, r)) if (t_s - self.time_s).abs() < 0.5 * self.plant_dt_s => r,
+            Some((t_s, r)) if self.is_now(t_s) => r,
             _ => self.reference_at(self.time_s)?,
         };
         let next_s = self.time_s + gains.sample_period_s;
