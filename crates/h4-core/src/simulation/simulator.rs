@@ -51,8 +51,11 @@ pub struct Simulation {
     torque_d: DVec4,
     /// θd between the last controller sample and the next.
     reference_segment: Option<JointInterpolant>,
-    /// The reference computed for the next sample instant (s), reused when it comes.
-    next_reference: Option<(f64, JointReference)>,
+    /// The references of the last sample instant and of the next, built in place: the next
+    /// is `references[next_slot]`, for the instant `next_reference_s` (reused when it comes).
+    references: [JointReference; 2],
+    next_slot: usize,
+    next_reference_s: Option<f64>,
     last: StepRecord,
     halted: Option<SimError>,
 }
@@ -114,7 +117,9 @@ impl Simulation {
             pending_command: None,
             torque_d: DVec4::ZERO,
             reference_segment: None,
-            next_reference: None,
+            references: [start; 2],
+            next_slot: 1,
+            next_reference_s: None,
             last: rest_record(&state),
             halted: None,
         };
@@ -180,7 +185,7 @@ impl Simulation {
         self.trajectory = trajectory;
         self.trajectory_start_s = self.time_s;
         self.reference_segment = None;
-        self.next_reference = None;
+        self.next_reference_s = None;
         Ok(())
     }
 
@@ -217,7 +222,7 @@ impl Simulation {
         }
         self.config = config;
         self.plant_dt_s = plant_dt_s;
-        self.next_reference = None;
+        self.next_reference_s = None;
         Ok(())
     }
 
@@ -235,7 +240,7 @@ impl Simulation {
         self.model = SimplifiedModel::new(&self.config.model_params(robot.params()));
         self.robot = robot;
         self.plant_dt_s = plant_dt_s;
-        self.next_reference = None;
+        self.next_reference_s = None;
         Ok(())
     }
 
@@ -247,8 +252,8 @@ impl Simulation {
     /// it (every step when the plant step is ΔT, the last of each sample period otherwise),
     /// else sampled from the trajectory.
     fn desired_pose_now(&self) -> PlatePose {
-        match &self.next_reference {
-            Some((t_s, r)) if self.is_now(*t_s) => r.plate.pose,
+        match self.next_reference_s {
+            Some(t_s) if self.is_now(t_s) => self.references[self.next_slot].plate.pose,
             _ => self.desired_at(self.time_s).pose,
         }
     }
@@ -265,17 +270,35 @@ impl Simulation {
             .map_err(|e| halted(t_s, e.into()))
     }
 
+    /// Builds the reference at `t_s` into `self.references[slot]`.
+    fn reference_into(&mut self, t_s: f64, slot: usize) -> Result<(), SimError> {
+        let desired = self.desired_at(t_s);
+        self.robot
+            .joint_reference_into(
+                &desired,
+                self.config.working_mode,
+                &mut self.references[slot],
+            )
+            .map_err(|e| halted(t_s, e.into()))
+    }
+
     /// Samples the controller at the current time and holds its command.
     fn sample_controller(&mut self) -> Result<(), SimError> {
         let gains = self.config.gains;
-        // The previous sample computed this instant's reference.
-        let now = match self.next_reference.take() {
-            Some((t_s, r)) if self.is_now(t_s) => r,
-            _ => self.reference_at(self.time_s)?,
-        };
+        // The previous sample computed this instant's reference, unless something reset it.
+        let now_slot = self.next_slot;
+        if !self
+            .next_reference_s
+            .take()
+            .is_some_and(|t_s| self.is_now(t_s))
+        {
+            self.reference_into(self.time_s, now_slot)?;
+        }
         let next_s = self.time_s + gains.sample_period_s;
-        let next = self.reference_at(next_s)?;
-        self.next_reference = Some((next_s, next));
+        self.next_slot = 1 - now_slot;
+        self.reference_into(next_s, self.next_slot)?;
+        self.next_reference_s = Some(next_s);
+        let (now, next) = (&self.references[now_slot], &self.references[self.next_slot]);
         self.reference_segment = Some(JointInterpolant::new(
             (self.time_s, now.theta, now.theta_dot),
             (next_s, next.theta, next.theta_dot),

@@ -38,17 +38,33 @@ impl Robot {
         mode: WorkingMode,
     ) -> Result<JointReference, ReferenceError> {
         let configuration = self.conditioned_configuration(&plate.pose, mode)?;
-        let theta = configuration.theta;
-        let theta_dot = configuration.joint_rates(plate.velocity)?;
-        let theta_ddot =
-            configuration.joint_accelerations(theta_dot, plate.velocity, plate.acceleration)?;
+        let (theta_dot, theta_ddot) = joint_rates(&configuration, plate)?;
         Ok(JointReference {
-            theta,
+            theta: configuration.theta,
             theta_dot,
             theta_ddot,
             plate: *plate,
             configuration,
         })
+    }
+
+    /// [`Robot::joint_reference`] written into `reference` (which holds a meaningless mix of
+    /// old and new parts when this fails): a run's reference is about 1 kB, and building it in
+    /// place spares copying it out of each `Result` on the way.
+    pub(crate) fn joint_reference_into(
+        &self,
+        plate: &CartesianSample,
+        mode: WorkingMode,
+        reference: &mut JointReference,
+    ) -> Result<(), ReferenceError> {
+        let (arms, offsets) = self.inverse_arm_points(&plate.pose, mode)?;
+        reference.configuration = self.configuration_from_arms(&arms, &plate.pose, offsets);
+        let configuration = &reference.configuration;
+        configuration.check_well_conditioned()?;
+        (reference.theta_dot, reference.theta_ddot) = joint_rates(configuration, plate)?;
+        reference.theta = configuration.theta;
+        reference.plate = *plate;
+        Ok(())
     }
 
     /// The configuration at a desired pose if it can be tracked: IK exists in `mode`, the
@@ -77,4 +93,15 @@ impl Robot {
         configuration.check_well_conditioned()?;
         Ok(configuration)
     }
+}
+
+/// θ̇d = B⁻¹A·Ẋd and θ̈d = B⁻¹(A·Ẍd − c) at the configuration of the plate sample's pose.
+fn joint_rates(
+    configuration: &Configuration,
+    plate: &CartesianSample,
+) -> Result<(DVec4, DVec4), SingularityError> {
+    let theta_dot = configuration.joint_rates(plate.velocity)?;
+    let theta_ddot =
+        configuration.joint_accelerations(theta_dot, plate.velocity, plate.acceleration)?;
+    Ok((theta_dot, theta_ddot))
 }
