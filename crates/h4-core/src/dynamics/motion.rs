@@ -22,16 +22,27 @@ impl<'a> MotionKinematics<'a> {
         configuration: &'a Configuration,
         theta_dot: DVec4,
     ) -> Result<Self, SingularityError> {
-        let jacobian = configuration.jacobian()?;
+        let a_inverse = configuration.a_inverse()?;
+        Ok(Self::from_inverse(configuration, a_inverse, theta_dot))
+    }
+
+    /// [`Self::new`] from A⁻¹ already at hand (the singularity already checked), so a hot
+    /// caller need not copy the result out of a `Result`.
+    pub(crate) fn from_inverse(
+        configuration: &'a Configuration,
+        a_inverse: &DMat4,
+        theta_dot: DVec4,
+    ) -> Self {
+        let jacobian = configuration.jacobian_from(a_inverse);
         let twist = jacobian * theta_dot;
-        let twist_rate_bias = configuration.twist_rate_bias(theta_dot, twist)?;
-        Ok(Self {
+        let twist_rate_bias = configuration.twist_rate_bias_from(a_inverse, theta_dot, twist);
+        Self {
             configuration,
             theta_dot,
             jacobian,
             twist,
             twist_rate_bias,
-        })
+        }
     }
 
     /// Jᵀ·w = B·(A⁻ᵀw): maps a plate-space force (f, m_z) to motor torques.

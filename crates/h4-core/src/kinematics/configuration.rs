@@ -258,13 +258,17 @@ impl Configuration {
 
     /// J = A⁻¹B, so Ẋ = J·θ̇.
     pub fn jacobian(&self) -> Result<DMat4, SingularityError> {
-        let a_inv = self.a_inverse()?;
-        Ok(DMat4::from_cols(
+        Ok(self.jacobian_from(self.a_inverse()?))
+    }
+
+    /// J = A⁻¹B from A⁻¹ already at hand.
+    pub(crate) fn jacobian_from(&self, a_inv: &DMat4) -> DMat4 {
+        DMat4::from_cols(
             a_inv.x_axis * self.b.x,
             a_inv.y_axis * self.b.y,
             a_inv.z_axis * self.b.z,
             a_inv.w_axis * self.b.w,
-        ))
+        )
     }
 
     /// Ẋ = A⁻¹B·θ̇.
@@ -305,7 +309,17 @@ impl Configuration {
         theta_dot: DVec4,
         twist: DVec4,
     ) -> Result<DVec4, SingularityError> {
-        Ok(*self.a_inverse()? * self.acceleration_bias(theta_dot, twist))
+        Ok(self.twist_rate_bias_from(self.a_inverse()?, theta_dot, twist))
+    }
+
+    /// J̇θ̇ = A⁻¹c from A⁻¹ already at hand.
+    pub(crate) fn twist_rate_bias_from(
+        &self,
+        a_inv: &DMat4,
+        theta_dot: DVec4,
+        twist: DVec4,
+    ) -> DVec4 {
+        *a_inv * self.acceleration_bias(theta_dot, twist)
     }
 
     /// θ̈ = B⁻¹(A·Ẍ − c).

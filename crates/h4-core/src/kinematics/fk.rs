@@ -113,40 +113,48 @@ impl Robot {
         nearby: &Configuration,
         settings: &FkSettings,
     ) -> Result<Configuration, FkError> {
-        self.chord_solve(&self.arm_points(theta), guess, nearby, settings)
+        let mut closed = *nearby;
+        self.forward_configuration_near_into(theta, guess, nearby, settings, &mut closed)?;
+        Ok(closed)
     }
 
-    /// Chord iterations from `guess` with `nearby`'s A⁻¹, then full Newton if they fall short.
-    fn chord_solve(
+    /// [`Robot::forward_configuration_near`] written into `closed` (left as it was when it
+    /// fails), which spares a hot caller copying the 1 kB configuration out of the `Result`.
+    pub(crate) fn forward_configuration_near_into(
         &self,
-        arms: &ArmPoints,
+        theta: DVec4,
         guess: &PlatePose,
         nearby: &Configuration,
         settings: &FkSettings,
-    ) -> Result<Configuration, FkError> {
+        closed: &mut Configuration,
+    ) -> Result<(), FkError> {
+        let arms = self.arm_points(theta);
         if !arms.theta.is_finite() || !guess.is_finite() {
             return Err(FkError::NonFinite);
         }
         let Ok(a_inv) = nearby.a_inverse() else {
-            return self.forward_configuration(arms.theta, guess, settings);
+            *closed = self.forward_configuration(arms.theta, guess, settings)?;
+            return Ok(());
         };
         // Positions only, A⁻¹ frozen; each iteration shrinks the error by about the relative
         // change of A since `nearby` (~1e-4 within a plant step).
         let mut x = *guess;
         for iteration in 0..=CHORD_ITERATIONS {
             let offsets = self.joint_offsets(x.alpha_rad);
-            let f = self.closure_function(arms, &x, &offsets);
+            let f = self.closure_function(&arms, &x, &offsets);
             let residual = (f.abs() / (2.0 * self.params().geometry.rod_length_m)).max_element();
             let last = iteration == CHORD_ITERATIONS;
             if residual < 0.01 * settings.tolerance_m || (last && residual < settings.tolerance_m) {
-                return Ok(self.configuration_from_arms(arms, &x, offsets));
+                *closed = self.configuration_from_arms(&arms, &x, offsets);
+                return Ok(());
             }
             if last || !residual.is_finite() {
                 break;
             }
             x = PlatePose::from_vec4(x.to_vec4() - (*a_inv * f) * 0.5);
         }
-        self.forward_configuration(arms.theta, &x, settings)
+        *closed = self.forward_configuration(arms.theta, &x, settings)?;
+        Ok(())
     }
 
     /// f_i = |C_i(X) − B_i(θ)|² − M², the closure of eq. (1) squared.

@@ -56,7 +56,8 @@ fn acceleration(
     theta_dot: DVec4,
     torque: &mut impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<(DVec4, DVec4), StepFailure> {
-    let motion = MotionKinematics::new(configuration, theta_dot).map_err(StepFailure::Singular)?;
+    let a_inverse = configuration.a_inverse()?;
+    let motion = MotionKinematics::from_inverse(configuration, a_inverse, theta_dot);
     let tau = torque(configuration.theta, theta_dot);
     let acc = plant
         .forward_dynamics(&motion, tau, DVec4::ZERO)
@@ -89,23 +90,38 @@ pub fn integrate_step(
 
 /// The state at a step's end before X is closed again on θ, with the configuration to close it
 /// from (RK4's last stage, or the step's start for Euler).
-struct Unclosed {
+struct Unclosed<'a> {
     theta: DVec4,
     theta_dot: DVec4,
     pose: PlatePose,
-    nearby: Configuration,
+    nearby: &'a Configuration,
 }
 
-/// One step of `integrator` from the closed configuration `start` of `state`, X not closed.
-fn unclosed_end(
-    robot: &Robot,
-    plant: &Plant,
-    state: &PlantState,
-    start: &Configuration,
+/// What one plant step integrates, and how.
+struct Stepping<'a> {
+    robot: &'a Robot,
+    plant: &'a Plant,
     dt_s: f64,
     integrator: Integrator,
+}
+
+/// One step from the closed configuration `configuration` of `state`, X not closed, handed to
+/// `finish` with `configuration` to write the closed end into (the step's 1 kB configurations
+/// stay where they are built).
+fn unclosed_end<R>(
+    stepping: &Stepping<'_>,
+    state: &PlantState,
+    configuration: &mut Configuration,
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
-) -> Result<Unclosed, StepFailure> {
+    finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
+) -> Result<R, StepFailure> {
+    let &Stepping {
+        robot,
+        plant,
+        dt_s,
+        integrator,
+    } = stepping;
+    let start = &*configuration;
     let (q0, w0) = (state.theta, state.theta_dot);
     let (a1, x1) = acceleration(plant, start, w0, &mut torque)?;
     let x0 = start.pose.to_vec4();
@@ -113,12 +129,14 @@ fn unclosed_end(
     match integrator {
         Integrator::SemiImplicitEuler => {
             let w = w0 + a1 * dt_s;
-            Ok(Unclosed {
+            let nearby = *start;
+            let end = Unclosed {
                 theta: q0 + w * dt_s,
                 theta_dot: w,
                 pose: at(x0 + x1 * dt_s),
-                nearby: *start,
-            })
+                nearby: &nearby,
+            };
+            finish(end, configuration)
         }
         Integrator::Rk4 => {
             // RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇: the closure is invariant under this flow,
@@ -138,12 +156,13 @@ fn unclosed_end(
             let w4 = w0 + a3 * dt_s;
             let c4 = stage(q0 + w3 * dt_s, x0 + x3 * dt_s, &c3);
             let (a4, x4) = acceleration(plant, &c4, w4, &mut torque)?;
-            Ok(Unclosed {
+            let end = Unclosed {
                 theta: q0 + (w0 + 2.0 * w2 + 2.0 * w3 + w4) * (dt_s / 6.0),
                 theta_dot: w0 + (a1 + 2.0 * a2 + 2.0 * a3 + a4) * (dt_s / 6.0),
                 pose: at(x0 + (x1 + 2.0 * x2 + 2.0 * x3 + x4) * (dt_s / 6.0)),
-                nearby: c4,
-            })
+                nearby: &c4,
+            };
+            finish(end, configuration)
         }
     }
 }
@@ -159,16 +178,28 @@ pub(crate) fn integrate_from(
     integrator: Integrator,
     torque: impl FnMut(DVec4, DVec4) -> DVec4,
 ) -> Result<PlantState, StepFailure> {
-    let end = unclosed_end(robot, plant, state, configuration, dt_s, integrator, torque)?;
-    // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
-    *configuration = robot
-        .forward_configuration_near(end.theta, &end.pose, &end.nearby, &FkSettings::default())
-        .map_err(StepFailure::ForwardKinematics)?;
-    Ok(PlantState {
-        theta: end.theta,
-        theta_dot: end.theta_dot,
-        pose: configuration.pose,
-    })
+    let close = |end: Unclosed<'_>, closed: &mut Configuration| {
+        // The step's end from sin θ and cos θ afresh, so the turned arms never drift.
+        robot.forward_configuration_near_into(
+            end.theta,
+            &end.pose,
+            end.nearby,
+            &FkSettings::default(),
+            closed,
+        )?;
+        Ok(PlantState {
+            theta: end.theta,
+            theta_dot: end.theta_dot,
+            pose: closed.pose,
+        })
+    };
+    let stepping = Stepping {
+        robot,
+        plant,
+        dt_s,
+        integrator,
+    };
+    unclosed_end(&stepping, state, configuration, torque, close)
 }
 
 #[cfg(test)]
@@ -198,19 +229,25 @@ mod tests {
         };
         let torque = |_: DVec4, theta_dot: DVec4| DVec4::splat(2.0) - 0.5 * theta_dot;
         let distance = |integrator, dt_s| {
-            let end =
-                unclosed_end(&robot, &plant, &state, &start, dt_s, integrator, torque).unwrap();
-            let closed = robot
-                .forward_configuration_near(
+            let to_closure = |end: Unclosed<'_>, _: &mut Configuration| {
+                let closed = robot.forward_configuration_near(
                     end.theta,
                     &end.pose,
-                    &end.nearby,
+                    end.nearby,
                     &FkSettings::default(),
-                )
-                .unwrap();
-            (end.pose.to_vec4() - closed.pose.to_vec4())
-                .abs()
-                .max_element()
+                )?;
+                Ok((end.pose.to_vec4() - closed.pose.to_vec4())
+                    .abs()
+                    .max_element())
+            };
+            let stepping = Stepping {
+                robot: &robot,
+                plant: &plant,
+                dt_s,
+                integrator,
+            };
+            let mut scratch = start;
+            unclosed_end(&stepping, &state, &mut scratch, torque, to_closure).unwrap()
         };
         let (full, half) = (
             distance(Integrator::Rk4, 1e-3),
