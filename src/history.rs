@@ -90,6 +90,22 @@ impl Series {
     }
 }
 
+/// The largest magnified error the x–z path plot draws (mm): beyond it the magnified path spans
+/// metres and the desired one (305 × 25 mm for the Adept cycle) shrinks to a dot.
+pub const PATH_MAGNIFIED_ERROR_MAX_MM: f64 = 50.0;
+
+/// The magnification the x–z path plot draws with: the largest of
+/// [`PATH_ERROR_SCALES`](crate::settings::PATH_ERROR_SCALES) up to `requested` that keeps
+/// an error of `max_error_mm` within [`PATH_MAGNIFIED_ERROR_MAX_MM`] (1 at least).
+pub fn readable_path_scale(requested: u16, max_error_mm: f64) -> u16 {
+    crate::settings::PATH_ERROR_SCALES
+        .into_iter()
+        .filter(|&k| k <= requested)
+        .filter(|&k| k == 1 || f64::from(k) * max_error_mm <= PATH_MAGNIFIED_ERROR_MAX_MM)
+        .max()
+        .unwrap_or(1)
+}
+
 /// The plate's path in the x–z plane (the paper's panel d): desired points and the error,
 /// in mm, with their times; bounded like [`Series`].
 #[derive(Clone, Debug, Default)]
@@ -147,6 +163,16 @@ impl PathTrace {
     /// Index of the sample nearest `t_s`.
     fn nearest(&self, t_s: f64) -> Option<usize> {
         nearest_index(&self.t_s, t_s, |t| *t)
+    }
+
+    /// The largest tracking error in x or z (mm) over [`from_t_s`, `to_t_s`] (0 when empty).
+    pub fn max_error_mm(&self, from_t_s: f64, to_t_s: f64) -> f64 {
+        let start = self.t_s.partition_point(|t| *t < from_t_s);
+        let end = self.t_s.partition_point(|t| *t <= to_t_s).max(start);
+        self.error_mm[start..end]
+            .iter()
+            .flat_map(|e| e.map(f64::abs))
+            .fold(0.0, f64::max)
     }
 
     /// The desired and magnified actual points of the sample nearest `t_s`.
@@ -305,6 +331,34 @@ mod tests {
         assert_eq!(d.x, 30.0);
         assert!((a.y - (-518.0)).abs() < 1e-12, "{a:?}");
         assert!(PathTrace::default().at(1.0, 1.0).is_none());
+    }
+
+    /// A large error is drawn less magnified, so the path stays readable; the window decides.
+    #[test]
+    fn a_large_error_is_magnified_less() {
+        let mut path = PathTrace::default();
+        for (k, error_mm) in [0.3, 0.3, 4.0, 0.3].into_iter().enumerate() {
+            path.push(k as f64, [0.0, -520.0], [0.0, -error_mm], 1000);
+        }
+        assert_eq!(path.max_error_mm(0.0, 1.0), 0.3);
+        assert_eq!(path.max_error_mm(0.0, 3.0), 4.0);
+        assert_eq!(path.max_error_mm(5.0, 9.0), 0.0);
+        for (requested, error_mm, drawn) in [
+            (100, 0.3, 100),
+            (100, 4.0, 10),
+            (1000, 0.04, 1000),
+            (1000, 0.3, 100),
+            (10, 0.3, 10),
+            (100, 40.0, 1),
+            (100, 400.0, 1),
+            (1, 0.0, 1),
+        ] {
+            assert_eq!(
+                readable_path_scale(requested, error_mm),
+                drawn,
+                "×{requested} of {error_mm} mm"
+            );
+        }
     }
 
     #[test]

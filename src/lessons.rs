@@ -180,6 +180,37 @@ const NO_VIEWS: KinematicsViews = KinematicsViews {
     jacobian: false,
 };
 
+/// What a lesson's scene sets: mode, working mode, target, camera and views. Kept when a lesson
+/// opens and given back when it closes, so the class returns to where it was.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneSettings {
+    mode: Mode,
+    working_mode: WorkingMode,
+    target: PlatePose,
+    camera: OrbitCamera,
+    views: KinematicsViews,
+}
+
+impl SceneSettings {
+    pub fn of(s: &Settings) -> Self {
+        Self {
+            mode: s.mode,
+            working_mode: s.working_mode,
+            target: s.target,
+            camera: s.camera,
+            views: s.views,
+        }
+    }
+
+    pub fn restore(self, s: &mut Settings) {
+        s.mode = self.mode;
+        s.working_mode = self.working_mode;
+        s.target = self.target;
+        s.camera = self.camera;
+        s.views = self.views;
+    }
+}
+
 /// Kinematic mode, every leg elbow out, and the given target, camera and views.
 fn scene(s: &mut Settings, target: PlatePose, camera: OrbitCamera, views: KinematicsViews) {
     s.mode = Mode::Kinematic;

@@ -20,13 +20,16 @@ impl Preset {
         self.scenario().label()
     }
 
-    /// "PD control, Tc = 0.84 s, no torque limit".
+    /// "PD control, Tc = 0.84 s, paper gains, …" (Tc once: Fig. 12's title already names it).
     pub fn description(self) -> String {
         let s = self.scenario();
-        format!(
-            "{}, Tc = {} s, paper gains, no payload, no torque limit (as in the paper)",
-            s.title, s.cycle_time_s
-        )
+        let cycle = format!("Tc = {} s", s.cycle_time_s);
+        let run = if s.title.contains(&cycle) {
+            s.title.to_owned()
+        } else {
+            format!("{}, {cycle}", s.title)
+        };
+        format!("{run}, paper gains, no payload, no torque limit (as in the paper)")
     }
 
     /// Sets the paper's run: its controller and cycle time, its gains, no payload, and the
@@ -39,5 +42,20 @@ impl Preset {
         s.gains = Gains::PAPER;
         s.saturation = PaperScenario::SATURATION;
         s.payload_kg = 0.0;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Preset;
+
+    #[test]
+    fn each_description_names_its_cycle_time_once() {
+        for p in Preset::ALL {
+            let text = p.description();
+            assert_eq!(text.matches("Tc = ").count(), 1, "{text}");
+            let tc = format!("Tc = {} s", p.scenario().cycle_time_s);
+            assert!(text.contains(&tc), "{text}");
+        }
     }
 }

@@ -136,3 +136,29 @@ fn a_lesson_task_turns_correct_when_the_student_does_it() {
     h.run_steps(3);
     h.get_by_label_contains("Correct!");
 }
+
+/// Closing a lesson gives back the scene from before it opened: a class that was playing the
+/// Adept cycle is back in it, with its camera, after a few steps of a lesson.
+#[test]
+fn closing_a_lesson_gives_back_the_scene_before_it() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(2);
+    let before = h.state().settings().clone();
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    h.get_by_label("Next >").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings().mode, Mode::Kinematic);
+    assert_ne!(
+        h.state().settings().camera,
+        before.camera,
+        "the lesson's camera"
+    );
+    h.get_by_label("Close").click();
+    h.run_steps(3);
+    let after = h.state().settings();
+    assert_eq!(after.lesson, None);
+    assert_eq!(after.mode, Mode::Adept);
+    assert_eq!(after.camera, before.camera);
+    assert_eq!(after.target, before.target);
+}

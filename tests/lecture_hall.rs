@@ -282,3 +282,34 @@ fn the_runs_table_keeps_one_row_per_setting_and_loads_one_back() {
     );
     assert!(app.is_playing());
 }
+
+/// The windows open below the top bar and above the status bar: Play, Pause and the clock stay
+/// in sight with every window open.
+#[test]
+fn windows_leave_the_top_bar_and_the_status_bar_in_sight() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(1);
+    for button in ["Runs…", "Gain map…", "Fig. 13"] {
+        h.get_by_label(button).click();
+        h.run_steps(4);
+    }
+    h.get_by_label("Help").click();
+    h.run_steps(4);
+    let bar_bottom = h.get_by_label("Play").rect().bottom();
+    for title in [
+        "Runs",
+        "Gain map",
+        "Fig. 13: motor torques of the paper's four runs",
+        "Help",
+    ] {
+        // "Help" is also the top bar's button: the window's title is the lower one.
+        let top = h
+            .query_all_by_label(title)
+            .map(|node| node.rect().top())
+            .fold(f32::MIN, f32::max);
+        assert!(
+            top > bar_bottom,
+            "the {title} window's title at y = {top}, the top bar ends at {bar_bottom}"
+        );
+    }
+}

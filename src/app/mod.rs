@@ -63,6 +63,8 @@ pub struct H4App {
     cycles_recorded: u64,
     /// The Fig. 13 window's runs, while it is open.
     fig13: Option<crate::paper_torques::PaperTorques>,
+    /// The scene before the open lesson set its own (none after a reload mid-lesson).
+    before_lesson: Option<crate::lessons::SceneSettings>,
     /// The app's own CPU time per frame.
     frame_clock: FrameClock,
     /// The workspace slice through the target (kinematic mode, when shown).
@@ -172,6 +174,7 @@ impl H4App {
             panels: crate::layout::PanelChoice::default(),
             highlight: None,
             fig13: None,
+            before_lesson: None,
             runs: crate::run_library::RunLibrary::default(),
             runs_open: false,
             cycles_recorded: 0,
@@ -843,11 +846,21 @@ impl H4App {
 
     /// Goes to a lesson step and sets its scene up (mode, target, working mode, camera, views),
     /// or closes the lesson and leaves the scene as it is.
+    /// Opens a lesson's step (setting its scene), or closes the lesson (giving back the scene
+    /// from before it opened).
     fn open_lesson(&mut self, progress: Option<crate::settings::LessonProgress>) {
+        let was_open = self.settings.lesson.is_some();
         self.settings.lesson = progress.and_then(crate::lessons::clamp_progress);
         let Some((_, step)) = self.settings.lesson.and_then(crate::lessons::lesson_step) else {
+            if let Some(scene) = self.before_lesson.take() {
+                scene.restore(&mut self.settings);
+                self.restart_from_settings();
+            }
             return;
         };
+        if !was_open {
+            self.before_lesson = Some(crate::lessons::SceneSettings::of(&self.settings));
+        }
         (step.setup)(&mut self.settings);
         self.restart_from_settings();
     }

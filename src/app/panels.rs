@@ -28,6 +28,8 @@ impl H4App {
         widgets.pause = rects.pause;
         widgets.reset = rects.reset;
         let timeline = self.status_bar_ui(ui);
+        // Windows open between the top bar and the status bar, never over them.
+        let window_bounds = ui.available_rect_before_wrap();
         widgets.timeline = timeline.slider;
         widgets.ghost_toggle = timeline.ghost;
         if controls {
@@ -64,7 +66,7 @@ impl H4App {
                 self.notices_over_view(ui, response.rect, &mut out);
                 self.reset_view_button(ui, response.rect);
             });
-        self.windows_ui(ui.ctx(), &mut out);
+        self.windows_ui(ui.ctx(), window_bounds, &mut out);
         for command in out {
             self.apply(command, ui.ctx());
         }
@@ -72,22 +74,22 @@ impl H4App {
         self.frame_clock.stop();
     }
 
-    /// The help and Fig. 13 windows, when open.
-    fn windows_ui(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
-        ui::help_window_ui(ctx, &mut self.help, out);
-        ui::runs_ui(ctx, &mut self.runs, &mut self.runs_open, out);
+    /// The help, runs, gain map and Fig. 13 windows, when open, kept within `bounds`.
+    fn windows_ui(&mut self, ctx: &egui::Context, bounds: egui::Rect, out: &mut Vec<Command>) {
+        ui::help_window_ui(ctx, bounds, &mut self.help, out);
+        ui::runs_ui(ctx, bounds, &mut self.runs, &mut self.runs_open, out);
         if self.gain_map_open {
             let mut view = ui::GainMapView {
                 map: self.gain_map.as_ref(),
                 spec: &mut self.map_spec,
                 current: self.settings.gains,
             };
-            ui::gain_map_ui(ctx, &mut view, &mut self.gain_map_open, out);
+            ui::gain_map_ui(ctx, bounds, &mut view, &mut self.gain_map_open, out);
         }
         if let Some(fig13) = self.fig13.as_mut() {
             fig13.advance();
             let mut open = true;
-            ui::fig13_ui(ctx, fig13, &mut open, self.settings.presentation);
+            ui::fig13_ui(ctx, bounds, fig13, &mut open, self.settings.presentation);
             if !open {
                 self.fig13 = None;
             } else if !fig13.is_complete() {
@@ -187,6 +189,7 @@ impl H4App {
                             measures: self.measures(displayed),
                             highlight: view.highlight,
                             kinematic: !self.settings.mode.is_dynamic(),
+                            adept: self.settings.mode == Mode::Adept,
                         };
                         ui::target_ui(ui, &mut self.settings.target, target_view, out);
                     });

@@ -120,10 +120,11 @@ pub fn transport_ui(
         out.push(Command::Reset);
     }
     match view.replay_t_s {
+        // Padded, so the buttons after it stay put as t gains digits (up to 999 s).
         Some(t) => ui
-            .monospace(format!("replay t = {t:.3} s (live {:.3} s)", view.time_s))
+            .monospace(format!("replay t = {t:7.3} s (live {:7.3} s)", view.time_s))
             .on_hover_text("The robot and the charts show the recording at the timeline's cursor; Play or Live goes back to the live run"),
-        None => ui.monospace(format!("t = {:.3} s", view.time_s)),
+        None => ui.monospace(format!("t = {:7.3} s", view.time_s)),
     };
     rects
 }

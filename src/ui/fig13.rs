@@ -7,13 +7,21 @@ use crate::paper_torques::PaperTorques;
 const IDS: [&str; 4] = ["fig13_a", "fig13_b", "fig13_c", "fig13_d"];
 
 /// The window, while `open`; the runs not computed yet say so.
-pub fn fig13_ui(ctx: &egui::Context, fig: &PaperTorques, open: &mut bool, presenting: bool) {
+pub fn fig13_ui(
+    ctx: &egui::Context,
+    bounds: egui::Rect,
+    fig: &PaperTorques,
+    open: &mut bool,
+    presenting: bool,
+) {
     let limit = h4_core::Limits::default().max_torque_nm;
     egui::Window::new("Fig. 13: motor torques of the paper's four runs")
         .open(open)
         .collapsible(false)
         .resizable(true)
         .default_size([720.0, 520.0])
+        .default_pos(bounds.left_top() + egui::vec2(8.0, 8.0))
+        .constrain_to(bounds)
         .show(ctx, |ui| {
             ui.label(format!(
                 "Paper gains, no payload, no torque limit, as in the paper; dashed: the motors' ±{limit} N·m. At Tc = 0.84 s the torques stay within ±5 N·m; at 0.49 s they pass the limit, so a real H4 would saturate."

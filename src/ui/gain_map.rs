@@ -27,6 +27,7 @@ const PENDING: Color32 = Color32::from_gray(35);
 /// The window, while `open`.
 pub fn gain_map_ui(
     ctx: &egui::Context,
+    bounds: egui::Rect,
     view: &mut GainMapView<'_>,
     open: &mut bool,
     out: &mut Vec<Command>,
@@ -36,6 +37,8 @@ pub fn gain_map_ui(
         .collapsible(false)
         .resizable(true)
         .default_width(760.0)
+        .default_pos(bounds.left_top() + egui::vec2(8.0, 8.0))
+        .constrain_to(bounds)
         .show(ctx, |ui| {
             spec_ui(ui, view.spec, view.map, out);
             let Some(map) = view.map else {
@@ -249,11 +252,10 @@ fn heat_map_ui(
     }
     axes_labels(&painter, grid, &spec);
     if let Some((lo, hi)) = range {
+        let decimals = scale_decimals(hi);
         ui.label(
             egui::RichText::new(format!(
-                "colour: {} (dark) to {} (light), log scale; unstable cells left out",
-                short(lo),
-                short(hi)
+                "colour, {title}: {lo:.decimals$} (dark) to {hi:.decimals$} (light), log scale; unstable cells left out"
             ))
             .small(),
         );
@@ -334,13 +336,37 @@ fn mark(
         grid.max.y - grid.height() * py as f32,
     );
     painter.circle_stroke(at, 6.0, Stroke::new(2.0, colour));
+    // Beside the ring on the side with room, so an edge cell's label is not cut off.
+    let (offset, align) = if at.x < grid.center().x {
+        (egui::vec2(8.0, -8.0), Align2::LEFT_BOTTOM)
+    } else {
+        (egui::vec2(-8.0, -8.0), Align2::RIGHT_BOTTOM)
+    };
+    let (offset, align) = if at.y - grid.min.y < 20.0 {
+        (
+            egui::vec2(offset.x, 8.0),
+            Align2([align.0[0], egui::Align::Min]),
+        )
+    } else {
+        (offset, align)
+    };
     painter.text(
-        at + egui::vec2(8.0, -8.0),
-        Align2::LEFT_BOTTOM,
+        at + offset,
+        align,
         text,
         egui::FontId::proportional(12.0),
         colour,
     );
+}
+
+/// Decimals for both ends of a colour scale ending at `hi`: three significant digits of it.
+fn scale_decimals(hi: f64) -> usize {
+    match hi.abs() {
+        h if h >= 100.0 => 0,
+        h if h >= 10.0 => 1,
+        h if h >= 1.0 => 2,
+        _ => 3,
+    }
 }
 
 /// A number with at most three decimals, trailing zeros dropped ("10", "0.153", "2.5").
@@ -404,6 +430,14 @@ fn legend_ui(ui: &mut egui::Ui) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_colour_scale_has_one_number_of_decimals() {
+        assert_eq!(
+            [293.66, 14.0, 4.229, 0.153, f64::NAN].map(scale_decimals),
+            [0, 1, 2, 3, 3]
+        );
+    }
 
     #[test]
     fn the_colour_ramp_and_log_scale_stay_in_range() {

@@ -35,7 +35,12 @@ pub struct HelpState {
     pub tab: HelpTab,
 }
 
-pub fn help_window_ui(ctx: &egui::Context, state: &mut HelpState, out: &mut Vec<Command>) {
+pub fn help_window_ui(
+    ctx: &egui::Context,
+    bounds: egui::Rect,
+    state: &mut HelpState,
+    out: &mut Vec<Command>,
+) {
     let mut open = state.open;
     egui::Window::new("Help")
         .open(&mut open)
@@ -43,7 +48,8 @@ pub fn help_window_ui(ctx: &egui::Context, state: &mut HelpState, out: &mut Vec<
         .resizable(true)
         .default_width(520.0)
         .default_height(560.0)
-        .default_pos(ctx.content_rect().center_top() + egui::vec2(-260.0, 48.0))
+        .default_pos(bounds.center_top() + egui::vec2(-260.0, 16.0))
+        .constrain_to(bounds)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {
                 for tab in HelpTab::ALL {

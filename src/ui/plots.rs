@@ -5,7 +5,7 @@ use egui::Color32;
 use egui_plot::{GridInput, GridMark, HLine, Line, Plot, PlotPoints};
 
 use crate::help::Control;
-use crate::history::{History, Series};
+use crate::history::{readable_path_scale, History, Series, PATH_MAGNIFIED_ERROR_MAX_MM};
 use crate::run_library::{RunSignals, SignalGroup};
 use crate::settings::{PlotKind, Settings, PATH_ERROR_SCALES};
 
@@ -299,8 +299,9 @@ fn path_chart_ui(
     (from, to): (f64, f64),
     (size, one_line): (egui::Vec2, bool),
 ) -> (egui::Rect, Option<u16>) {
-    let scale = view.path_error_scale;
-    let mut picked = scale;
+    let requested = view.path_error_scale;
+    let mut picked = requested;
+    let scale = readable_path_scale(requested, view.history.path.max_error_mm(from, to));
     let title = "Plate path in x–z (mm)";
     if !one_line {
         title_ui(ui, title);
@@ -321,7 +322,7 @@ fn path_chart_ui(
             "Drawn at desired − k·(desired − actual): the tracking error magnified k times",
         );
         egui::ComboBox::from_id_salt("path_error_scale")
-            .selected_text(egui::RichText::new(scale.to_string()).small())
+            .selected_text(egui::RichText::new(requested.to_string()).small())
             .width(44.0)
             .show_ui(ui, |ui| {
                 for k in PATH_ERROR_SCALES {
@@ -330,6 +331,17 @@ fn path_chart_ui(
             })
             .response
             .on_hover_text(Control::PathErrorScale.tooltip());
+        if scale != requested {
+            ui.label(
+                egui::RichText::new(format!("drawn ×{scale}"))
+                    .small()
+                    .color(ACTUAL_PATH),
+            )
+            .on_hover_text(format!(
+                "The error is too large to draw ×{requested}: the magnified path would \
+                     stray over {PATH_MAGNIFIED_ERROR_MAX_MM:.0} mm from the desired one"
+            ));
+        }
     });
     let max_points = (size.x * ui.ctx().pixels_per_point()).ceil().max(16.0) as usize * 2;
     let (desired, actual) = view
@@ -386,7 +398,7 @@ fn path_chart_ui(
         })
         .response
         .rect;
-    (rect, (picked != scale).then_some(picked))
+    (rect, (picked != requested).then_some(picked))
 }
 
 /// The library runs overlaid on the plots, in their colours.
@@ -691,6 +703,7 @@ fn nice_marks(input: &GridInput, min_label_steps: f64) -> Vec<GridMark> {
         .filter(|s| *s >= floor * (1.0 - 1e-9))
         .min_by(|a, b| (a / target).ln().abs().total_cmp(&(b / target).ln().abs()))
         .unwrap_or(10.0 * magnitude);
+    let step = with_two_labels(step, floor, (min, max));
     let minor = step / 5.0;
     let first = (min / minor).ceil() as i64;
     let last = (max / minor).floor() as i64;
@@ -707,6 +720,20 @@ fn nice_marks(input: &GridInput, min_label_steps: f64) -> Vec<GridMark> {
             }
         })
         .collect()
+}
+
+/// A 5·10ⁿ step that labels only one value in range (a short chart of ±44 mrad: only "0") made
+/// 4·10ⁿ when that is still far enough apart and labels more ("−40, 0, 40").
+fn with_two_labels(step: f64, floor: f64, (min, max): (f64, f64)) -> f64 {
+    let labels = |s: f64| (max / s).floor() - (min / s).ceil() + 1.0;
+    let mantissa = step / 10_f64.powf(step.log10().floor());
+    let smaller = 0.8 * step;
+    let worth_it = labels(step) < 2.0 && labels(smaller) > labels(step);
+    if (mantissa - 5.0).abs() < 1e-6 && smaller >= floor * (1.0 - 1e-9) && worth_it {
+        smaller
+    } else {
+        step
+    }
 }
 
 /// Value axis: labels at least 24 points apart (egui_plot fades them in from 20 to 30), so a
@@ -789,6 +816,27 @@ mod tests {
         let major = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
         assert!((major - 1.0).abs() < 1e-12, "{major}");
         assert!(major / 2.4 * 80.0 >= 24.0);
+    }
+
+    #[test]
+    fn a_short_chart_labels_more_than_zero() {
+        let majors = |bounds: (f64, f64), base_step_size: f64| -> Vec<f64> {
+            let marks = nice_spacer(GridInput {
+                bounds,
+                base_step_size,
+            });
+            let step = marks.iter().map(|m| m.step_size).fold(0.0, f64::max);
+            marks
+                .iter()
+                .filter(|m| m.step_size == step)
+                .map(|m| m.value)
+                .collect()
+        };
+        // ±44 mrad in a chart whose labels must be 31 mrad apart: 50 would label only 0.
+        assert_eq!(majors((-44.4, 44.4), 10.33), [-40.0, 0.0, 40.0]);
+        // Where 5·10ⁿ labels enough, it stays.
+        assert_eq!(majors((-60.0, 60.0), 10.33), [-50.0, 0.0, 50.0]);
+        assert_eq!(majors((-4.44, 4.44), 1.033), [-4.0, 0.0, 4.0]);
     }
 
     #[test]

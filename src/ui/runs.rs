@@ -25,17 +25,20 @@ pub fn overlay_colour(index: u8) -> egui::Color32 {
 /// The window, while `open`. Names are edited in place.
 pub fn runs_ui(
     ctx: &egui::Context,
+    bounds: egui::Rect,
     library: &mut RunLibrary,
     open: &mut bool,
     out: &mut Vec<Command>,
 ) {
     // As wide as the screen allows: the table has many columns.
-    let width = (ctx.content_rect().width() - 16.0).clamp(320.0, 1400.0);
+    let width = (bounds.width() - 16.0).clamp(320.0, 1400.0);
     egui::Window::new("Runs")
         .open(open)
         .collapsible(false)
         .resizable(true)
         .default_width(width)
+        .default_pos(bounds.left_top() + egui::vec2(8.0, 8.0))
+        .constrain_to(bounds)
         .show(ctx, |ui| {
             ui.horizontal_wrapped(|ui| {
                 ui.label("One row per setting tried, with its last complete cycle; kept across reloads. Best in each column in green.");
@@ -125,8 +128,9 @@ fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>)
                     renamed = Some((e.id, name));
                 }
                 ui.label(s.controller.label());
-                ui.monospace(format!("{}", s.gains.kp_per_s));
-                ui.monospace(format!("{}", s.gains.kd));
+                // A gain map's cell can be 1.1111111111111112.
+                ui.monospace(super::gain_map::short(s.gains.kp_per_s));
+                ui.monospace(super::gain_map::short(s.gains.kd));
                 ui.monospace(format!("{:.2}", s.gains.sample_period_s * 1e3));
                 ui.monospace(format!("{:.2}", s.cycle_time_s));
                 ui.label(s.motion_law.name());

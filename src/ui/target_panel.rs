@@ -23,6 +23,8 @@ pub struct TargetView<'a> {
     pub highlight: Option<Control>,
     /// Kinematic mode (the robot's read-out opens by default).
     pub kinematic: bool,
+    /// The Adept cycle drives the plate: the target waits until it is moved.
+    pub adept: bool,
 }
 
 const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
@@ -118,7 +120,13 @@ pub fn target_ui(
             }
         },
     }
-    ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
+    if view.adept {
+        ui.small(
+            "The Adept cycle drives the plate now: moving the target switches to \"Dynamic: follow target\".",
+        );
+    } else {
+        ui.small("Drag the green sphere in the view (height: the yellow knob; α: wheel over it).");
+    }
 
     // Open by default where the kinematics are the lesson; in the dynamic modes the metrics
     // take the room (the state stays the user's once toggled).
