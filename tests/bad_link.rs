@@ -46,3 +46,23 @@ fn good_link_sets_the_scenario() {
     assert_eq!(app.settings().cycle_time_s, 0.49);
     assert!(app.notices().is_empty());
 }
+
+/// A link opened in a running app loads its scenario; a bad one changes nothing and says so.
+#[test]
+fn a_link_opened_in_the_running_app_loads_or_changes_nothing() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(2);
+    h.state_mut().open_link("#v=1&kp=banana&tc_s=0.49");
+    h.run_steps(2);
+    assert_eq!(
+        h.state().settings(),
+        &Settings::default(),
+        "nothing changed"
+    );
+    h.get_by_label_contains("nothing was changed");
+    h.state_mut().open_link("#v=1&tc_s=0.49&mode=kinematic");
+    h.run_steps(2);
+    assert_eq!(h.state().settings().cycle_time_s, 0.49);
+    assert_eq!(h.state().settings().mode, h4_sim::Mode::Kinematic);
+    h.get_by_label_contains("Link opened");
+}

@@ -225,6 +225,22 @@ impl H4App {
         }
     }
 
+    /// A scenario link opened in the running app (pasted into the address bar of an open tab):
+    /// its scenario, restarted; a link that cannot be read changes nothing and says so.
+    pub fn open_link(&mut self, link: &str) {
+        match link::decode(link, &self.settings) {
+            Ok(settings) => {
+                self.settings = settings;
+                self.restart_from_settings();
+                self.notices
+                    .push(Notice::info("Link opened: its scenario is loaded."));
+            }
+            Err(e) => self.notices.push(Notice::error(format!(
+                "This link could not be used ({e}); nothing was changed."
+            ))),
+        }
+    }
+
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
@@ -921,6 +937,12 @@ impl H4App {
 
 impl eframe::App for H4App {
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
+        // A link pasted into the open tab (the fragment is cleared once read, so any fragment
+        // is a new one; eframe repaints on `hashchange`).
+        if let Some(link) = page_link().filter(|l| !l.trim_start_matches('#').is_empty()) {
+            clear_page_link();
+            self.open_link(&link);
+        }
         self.tick(ctx);
         // Stored a little after a change (`autosave.rs`), not only every 30 s.
         let now = ctx.input(|i| i.time);

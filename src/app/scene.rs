@@ -36,10 +36,16 @@ impl H4App {
                 colour,
             );
         }
-        // Along the front edge, beside the triad.
-        let corner = o + glam::Vec3::new(0.3, -0.05, 0.0);
+        // In the view's corner, where no camera pushes it out of sight and the ghost's caption
+        // (bottom left) does not cover it.
         let grid = format!("grid {:.0} mm", f64::from(robot_scene::GRID_STEP_M) * 1e3);
-        text(corner, &grid, 13.0, egui::Color32::from_gray(170));
+        painter.text(
+            response.rect.right_bottom() + egui::vec2(-8.0, -8.0),
+            egui::Align2::RIGHT_BOTTOM,
+            grid,
+            egui::FontId::proportional(13.0),
+            egui::Color32::from_gray(170),
+        );
         if let Some(drawn) = self.ghost() {
             let k = self.settings.path_error_scale;
             let words = if drawn.magnification_refused {

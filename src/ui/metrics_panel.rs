@@ -22,9 +22,25 @@ fn label(ui: &mut egui::Ui, text: &str) {
     }
 }
 
+const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+
 fn row(ui: &mut egui::Ui, text: &str, value: String) {
+    flagged_row(ui, text, value, None);
+}
+
+/// A row whose value is red, with `why` on hover, when it breaks a limit. Red rather than
+/// extra text, so the panel keeps its width.
+fn flagged_row(ui: &mut egui::Ui, text: &str, value: String, why: Option<String>) {
     label(ui, text);
-    ui.monospace(value);
+    match why {
+        Some(why) => {
+            ui.label(egui::RichText::new(value).monospace().color(RED))
+                .on_hover_text(why);
+        }
+        None => {
+            ui.monospace(value);
+        }
+    }
     ui.end_row();
 }
 
@@ -45,31 +61,39 @@ fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
             let plate_max = m.worst_plate_error_m();
             row(ui, plate, format!("{:.2}", finite(plate_max * 1e3)));
             let peak = m.worst_torque_nm();
-            label(ui, torque);
-            if peak > max_torque_nm {
-                // Red rather than extra text, so the panel keeps its width.
-                ui.label(
-                    egui::RichText::new(format!("{:.2}", finite(peak)))
-                        .monospace()
-                        .color(egui::Color32::from_rgb(240, 90, 90)),
-                )
-                .on_hover_text(format!("Above the ±{max_torque_nm:.0} N·m limit"));
-            } else {
-                ui.monospace(format!("{:.2}", finite(peak)));
-            }
-            ui.end_row();
-            row(
+            let above =
+                (peak > max_torque_nm).then(|| format!("Above the ±{max_torque_nm:.0} N·m limit"));
+            flagged_row(ui, torque, format!("{:.2}", finite(peak)), above);
+            let share = m.saturated_fraction;
+            let limited = (share > 0.0).then(|| {
+                "The motors were at their torque limit for this share of the time".to_owned()
+            });
+            flagged_row(
                 ui,
                 saturated,
-                format!("{:.1} %", finite(m.saturated_fraction * 100.0)),
+                format!("{:.1} %", finite(share * 100.0)),
+                limited,
             );
             row(ui, speed, format!("{:.1}", finite(m.peak_speed_rad_s)));
-            row(
-                ui,
-                over,
-                format!("{:.1} %", finite(m.over_speed_fraction * 100.0)),
-            );
+            let share = m.over_speed_fraction;
+            let fast = (share > 0.0).then(|| {
+                "The motors ran above their rated speed for this share of the time".to_owned()
+            });
+            flagged_row(ui, over, format!("{:.1} %", finite(share * 100.0)), fast);
         });
+}
+
+/// The warning when the last complete cycle spent more than
+/// [`CHATTER_FRACTION`](crate::gain_map::CHATTER_FRACTION) of its time at the torque limit (a
+/// gain map marks such a cell unstable).
+pub fn saturation_warning(last: &Metrics) -> Option<String> {
+    let share = last.saturated_fraction;
+    (share > crate::gain_map::CHATTER_FRACTION).then(|| {
+        format!(
+            "At the torque limit {:.0} % of the cycle: the motors cannot follow. Try a longer Tc (Shortest Tc), less payload or stable gains.",
+            share * 100.0
+        )
+    })
 }
 
 /// What the metrics cover, so the panel's titles say it.
@@ -91,10 +115,10 @@ pub fn metrics_ui(
 ) {
     ui.heading("Metrics");
     if let MetricsScope::Halted { t_s, why } = scope {
-        ui.colored_label(
-            egui::Color32::from_rgb(240, 90, 90),
-            format!("Run halted at t = {t_s:.3} s: {why}"),
-        );
+        ui.colored_label(RED, format!("Run halted at t = {t_s:.3} s: {why}"));
+    }
+    if let Some(warning) = metrics.last.as_ref().and_then(saturation_warning) {
+        ui.colored_label(RED, warning);
     }
     if let Some(last) = &metrics.last {
         ui.label(format!("Last complete cycle (#{})", metrics.completed));
@@ -130,6 +154,22 @@ pub fn metrics_ui(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cycle_mostly_at_the_torque_limit_is_called_out() {
+        let at = |saturated_fraction| {
+            let mut m = Metrics::default();
+            m.saturated_fraction = saturated_fraction;
+            m
+        };
+        assert_eq!(saturation_warning(&at(0.0)), None);
+        assert_eq!(saturation_warning(&at(0.2)), None);
+        let words = saturation_warning(&at(1.0)).expect("a warning");
+        assert!(
+            words.starts_with("At the torque limit 100 % of the cycle"),
+            "{words}"
+        );
+    }
 
     #[test]
     fn every_row_is_in_the_glossary() {

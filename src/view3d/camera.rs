@@ -3,8 +3,13 @@
 use egui::{Pos2, Rect, Vec2};
 use glam::{Mat4, Vec3, Vec4Swizzles as _};
 
-/// Vertical field of view.
+/// Vertical field of view of a view at least [`MIN_ASPECT`] wide.
 const FOV_Y_RAD: f32 = 0.7;
+/// A narrower view (a tall cell beside two panels on a 1024 × 768 projector) widens its
+/// vertical field so the horizontal one stays that of this aspect: the robot still fits.
+const MIN_ASPECT: f32 = 1.0;
+/// The widest vertical field that allows.
+const MAX_FOV_Y_RAD: f32 = 1.4;
 const NEAR_M: f32 = 0.01;
 const FAR_M: f32 = 50.0;
 const MIN_DISTANCE_M: f32 = 0.1;
@@ -96,9 +101,23 @@ impl OrbitCamera {
         glam::camera::rh::view::look_at_mat4(self.eye(), self.focus, Vec3::Z)
     }
 
+    /// Vertical field of view for a viewport of this aspect ratio.
+    fn fov_y_rad(aspect: f32) -> f32 {
+        if aspect >= MIN_ASPECT || !aspect.is_finite() {
+            return FOV_Y_RAD;
+        }
+        let half = (FOV_Y_RAD * 0.5).tan() * MIN_ASPECT / aspect.max(1e-3);
+        (2.0 * half.atan()).min(MAX_FOV_Y_RAD)
+    }
+
     /// Projection with a [0, 1] depth range (WebGPU convention).
     pub fn clip_from_view(aspect: f32) -> Mat4 {
-        glam::camera::rh::proj::directx::perspective(FOV_Y_RAD, aspect.max(1e-3), NEAR_M, FAR_M)
+        glam::camera::rh::proj::directx::perspective(
+            Self::fov_y_rad(aspect),
+            aspect.max(1e-3),
+            NEAR_M,
+            FAR_M,
+        )
     }
 
     /// Full transform from base frame to clip space for a viewport of this aspect ratio.
@@ -117,7 +136,8 @@ impl OrbitCamera {
         let view = self.view_from_base();
         let right = view.row(0).xyz();
         let up = view.row(1).xyz();
-        let m_per_point = 2.0 * self.distance_m * (FOV_Y_RAD * 0.5).tan() / rect.height().max(1.0);
+        let fov_y = Self::fov_y_rad(rect.aspect_ratio());
+        let m_per_point = 2.0 * self.distance_m * (fov_y * 0.5).tan() / rect.height().max(1.0);
         self.focus += (-drag.x * right + drag.y * up) * m_per_point;
     }
 
@@ -176,6 +196,29 @@ mod tests {
         let to_p = p - ray.origin;
         let off_axis = (to_p - to_p.dot(ray.dir) * ray.dir).length();
         assert!(off_axis < 1e-4, "ray misses the point by {off_axis} m");
+    }
+
+    /// The default view's robot, 0.45 m either side of the focus across the view, fits a view
+    /// 0.6 as wide as it is tall (it would reach 1.33 of the half-width with the fixed field).
+    #[test]
+    fn a_narrow_view_widens_its_field_so_the_robot_fits() {
+        let cam = OrbitCamera::default();
+        let right = cam.view_from_base().row(0).xyz();
+        for aspect in [0.6_f32, 1.0, 2.4] {
+            let rect = Rect::from_min_size(Pos2::ZERO, Vec2::new(600.0 * aspect, 600.0));
+            for side in [-1.0, 1.0] {
+                let edge = cam.project(rect, cam.focus + side * 0.45 * right).unwrap();
+                assert!(
+                    (0.0..=rect.width()).contains(&edge.x),
+                    "aspect {aspect}: the robot's side at x = {} of {}",
+                    edge.x,
+                    rect.width()
+                );
+            }
+        }
+        // Wide views keep the field they had.
+        assert_eq!(OrbitCamera::fov_y_rad(2.4), FOV_Y_RAD);
+        assert!(OrbitCamera::fov_y_rad(0.1) <= MAX_FOV_Y_RAD);
     }
 
     #[test]
