@@ -67,7 +67,10 @@ pub fn explained(
         );
         response.scroll_to_me(Some(egui::Align::Center));
     }
-    response.on_hover_text(control.tooltip())
+    // A greyed-out control still says what it does.
+    response
+        .on_hover_text(control.tooltip())
+        .on_disabled_hover_text(control.tooltip())
 }
 
 /// A label and a widget named by it (for screen readers and tests), with its tooltip.
@@ -120,11 +123,11 @@ pub fn transport_ui(
         out.push(Command::Reset);
     }
     match view.replay_t_s {
-        // Padded, so the buttons after it stay put as t gains digits (up to 999 s).
+        // Padded, so the buttons after it stay put as t gains digits (up to 99.999 s).
         Some(t) => ui
-            .monospace(format!("replay t = {t:7.3} s (live {:7.3} s)", view.time_s))
+            .monospace(format!("replay t {t:6.3} s (live {:6.3} s)", view.time_s))
             .on_hover_text("The robot and the charts show the recording at the timeline's cursor; Play or Live goes back to the live run"),
-        None => ui.monospace(format!("t = {:7.3} s", view.time_s)),
+        None => ui.monospace(format!("t {:6.3} s", view.time_s)),
     };
     rects
 }
@@ -452,7 +455,9 @@ pub fn share_ui(ui: &mut egui::Ui, s: &mut Settings, view: &ControlsView, out: &
         }
     });
     ui.horizontal(|ui| {
-        let csv = ui.add_enabled(view.has_sim, egui::Button::new("Run CSV"));
+        let csv = ui
+            .add_enabled(view.has_sim, egui::Button::new("Run CSV"))
+            .on_disabled_hover_text("Needs a run: pick a Dynamic mode under Mode and play.");
         if explained(ui, csv, Control::RunCsv, h).clicked() {
             out.push(Command::ExportCsv);
         }

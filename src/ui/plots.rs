@@ -357,11 +357,14 @@ fn path_chart_ui(
         .height(size.y)
         .allow_scroll(false)
         .data_aspect(1.0)
-        .x_grid_spacer(nice_spacer_x)
+        // Short labels ("−100") in a narrow cell: closer than a time axis's, so ±100 shows.
+        .custom_x_axes(vec![egui_plot::AxisHints::new_x()
+            .label("x (mm)")
+            .formatter(tick_label)
+            .label_spacing(PATH_X_LABEL_SPACING)])
+        .x_grid_spacer(path_spacer_x)
         .y_grid_spacer(nice_spacer)
-        .x_axis_formatter(tick_label)
         .y_axis_formatter(tick_label)
-        .x_axis_label("x (mm)")
         .y_axis_label("z (mm)")
         .show(ui, |plot_ui| {
             plot_ui.line(
@@ -747,6 +750,15 @@ fn nice_spacer(input: GridInput) -> Vec<GridMark> {
 #[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
 fn nice_spacer_x(input: GridInput) -> Vec<GridMark> {
     nice_marks(&input, 10.0)
+}
+
+/// Where the x–z path's x labels fade in and are at full strength (points apart).
+const PATH_X_LABEL_SPACING: core::ops::RangeInclusive<f32> = 40.0..=50.0;
+
+/// The x–z path's x axis: labels at least 50 points apart (see [`PATH_X_LABEL_SPACING`]).
+#[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
+fn path_spacer_x(input: GridInput) -> Vec<GridMark> {
+    nice_marks(&input, f64::from(*PATH_X_LABEL_SPACING.end()) / 8.0)
 }
 
 /// A tick's label with as many decimals as its step needs: a 0.5 step shows "−0.5", where
