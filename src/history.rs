@@ -140,13 +140,19 @@ impl PathTrace {
         scale: f64,
         max_points: usize,
     ) -> (Vec<PlotPoint>, Vec<PlotPoint>) {
-        let start = self.t_s.partition_point(|t| *t < from_t_s);
-        let end = self.t_s.partition_point(|t| *t <= to_t_s).max(start);
+        let window = self.window(from_t_s, to_t_s);
+        let (start, end) = (window.start, window.end);
         let stride = (end - start).div_ceil(max_points.max(1)).max(1);
         let picked = (start..end).step_by(stride);
         let desired: Vec<PlotPoint> = picked.clone().map(|k| self.desired_mm[k]).collect();
         let actual = picked.map(|k| self.magnified(k, scale)).collect();
         (desired, actual)
+    }
+
+    /// The samples within [`from_t_s`, `to_t_s`].
+    fn window(&self, from_t_s: f64, to_t_s: f64) -> core::ops::Range<usize> {
+        let start = self.t_s.partition_point(|t| *t < from_t_s);
+        start..self.t_s.partition_point(|t| *t <= to_t_s).max(start)
     }
 
     fn magnified(&self, k: usize, scale: f64) -> PlotPoint {
@@ -167,9 +173,7 @@ impl PathTrace {
 
     /// The largest tracking error in x or z (mm) over [`from_t_s`, `to_t_s`] (0 when empty).
     pub fn max_error_mm(&self, from_t_s: f64, to_t_s: f64) -> f64 {
-        let start = self.t_s.partition_point(|t| *t < from_t_s);
-        let end = self.t_s.partition_point(|t| *t <= to_t_s).max(start);
-        self.error_mm[start..end]
+        self.error_mm[self.window(from_t_s, to_t_s)]
             .iter()
             .flat_map(|e| e.map(f64::abs))
             .fold(0.0, f64::max)
@@ -408,5 +412,11 @@ mod tests {
         let path = s.path_xz(1.0);
         let ex = s.values[4][100];
         assert!((path[100][0] - (f64::from(dx[100]) - f64::from(ex))).abs() < 1e-9);
+        // Its largest error is the live path's over the cycle, to the resampling.
+        let (kept, live) = (s.max_path_error_mm(), history.path.max_error_mm(0.0, 0.84));
+        assert!(
+            live > 0.0 && kept <= live * 1.001 && kept >= live * 0.95,
+            "{kept} {live}"
+        );
     }
 }

@@ -213,11 +213,14 @@ impl SceneSettings {
 
 /// Kinematic mode, every leg elbow out, and the given target, camera and views.
 fn scene(s: &mut Settings, target: PlatePose, camera: OrbitCamera, views: KinematicsViews) {
-    s.mode = Mode::Kinematic;
-    s.working_mode = WorkingMode::ELBOW_OUT;
-    s.target = target;
-    s.camera = camera;
-    s.views = views;
+    SceneSettings {
+        mode: Mode::Kinematic,
+        working_mode: WorkingMode::ELBOW_OUT,
+        target,
+        camera,
+        views,
+    }
+    .restore(s);
 }
 
 fn home_overview(s: &mut Settings) {

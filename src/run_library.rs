@@ -85,11 +85,27 @@ impl RunSignals {
                 .all(|v| v.len() <= SIGNAL_SAMPLES && v.iter().all(|x| x.is_finite()))
     }
 
+    /// The plate error in x and in z over the cycle (mm).
+    fn path_error_mm(&self) -> (&[f32], &[f32]) {
+        let get = |i: usize| self.values.get(i).map_or(&[][..], Vec::as_slice);
+        (get(4), get(6))
+    }
+
+    /// The largest plate error in x or z over the cycle (mm), as
+    /// [`PathTrace::max_error_mm`](crate::history::PathTrace::max_error_mm) for the live run.
+    pub fn max_path_error_mm(&self) -> f64 {
+        let (ex, ez) = self.path_error_mm();
+        ex.iter()
+            .chain(ez)
+            .map(|e| f64::from(e.abs()))
+            .fold(0.0, f64::max)
+    }
+
     /// The cycle's actual plate path in x–z with its error magnified `scale` times
     /// (desired − scale·error, mm), as the x–z plot draws the live run's.
     pub fn path_xz(&self, scale: f64) -> Vec<[f64; 2]> {
         let get = |i: usize| self.values.get(i).map_or(&[][..], Vec::as_slice);
-        let (ex, ez) = (get(4), get(6));
+        let (ex, ez) = self.path_error_mm();
         let desired = SignalGroup::DesiredPathXz.range();
         let (dx, dz) = (get(desired.start), get(desired.start + 1));
         (0..dx.len().min(dz.len()).min(ex.len()).min(ez.len()))

@@ -52,7 +52,8 @@ fn good_link_sets_the_scenario() {
 fn a_link_opened_in_the_running_app_loads_or_changes_nothing() {
     let mut h = support::harness(H4App::headless(Settings::default()));
     h.run_steps(2);
-    h.state_mut().open_link("#v=1&kp=banana&tc_s=0.49");
+    let ctx = h.ctx.clone();
+    h.state_mut().open_link(&ctx, "#v=1&kp=banana&tc_s=0.49");
     h.run_steps(2);
     assert_eq!(
         h.state().settings(),
@@ -60,9 +61,33 @@ fn a_link_opened_in_the_running_app_loads_or_changes_nothing() {
         "nothing changed"
     );
     h.get_by_label_contains("nothing was changed");
-    h.state_mut().open_link("#v=1&tc_s=0.49&mode=kinematic");
+    h.state_mut()
+        .open_link(&ctx, "#v=1&tc_s=0.49&mode=kinematic");
     h.run_steps(2);
     assert_eq!(h.state().settings().cycle_time_s, 0.49);
     assert_eq!(h.state().settings().mode, h4_sim::Mode::Kinematic);
     h.get_by_label_contains("Link opened");
+}
+
+/// A link opened during a lesson is what closing the lesson leaves, and a link's lesson step
+/// is checked as at start-up (a step beyond the lesson's end is pulled back to its last).
+#[test]
+fn a_link_during_a_lesson_is_kept_when_it_closes() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(2);
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    let ctx = h.ctx.clone();
+    h.state_mut()
+        .open_link(&ctx, "#v=1&mode=follow&tc_s=0.6&lesson=0.99");
+    h.run_steps(3);
+    let lesson = h.state().settings().lesson.expect("still in the lesson");
+    assert!(lesson.step < 99, "pulled back: {lesson:?}");
+    // The lesson's panel sits beside the kinematic view; the top bar's Learn closes it here.
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings().lesson, None);
+    // Not the Adept cycle from before the lesson: the link's mode.
+    assert_eq!(h.state().settings().mode, h4_sim::Mode::FollowTarget);
+    assert_eq!(h.state().settings().cycle_time_s, 0.6);
 }

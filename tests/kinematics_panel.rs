@@ -137,8 +137,8 @@ fn a_lesson_task_turns_correct_when_the_student_does_it() {
     h.get_by_label_contains("Correct!");
 }
 
-/// Closing a lesson gives back the scene from before it opened: a class that was playing the
-/// Adept cycle is back in it, with its camera, after a few steps of a lesson.
+/// Closing a lesson gives back the scene from before it opened: a class that was in the Adept
+/// cycle is back in it, with its camera and target, after a few steps of a lesson.
 #[test]
 fn closing_a_lesson_gives_back_the_scene_before_it() {
     let mut h = support::harness(H4App::headless(Settings::default()));

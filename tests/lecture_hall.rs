@@ -283,10 +283,10 @@ fn the_runs_table_keeps_one_row_per_setting_and_loads_one_back() {
     assert!(app.is_playing());
 }
 
-/// The windows open below the top bar and above the status bar: Play, Pause and the clock stay
-/// in sight with every window open.
+/// The windows open below the top bar: Play, Pause and the clock stay in sight with every
+/// window open.
 #[test]
-fn windows_leave_the_top_bar_and_the_status_bar_in_sight() {
+fn windows_leave_the_top_bar_in_sight() {
     let mut h = support::harness(H4App::headless(Settings::default()));
     h.run_steps(1);
     for button in ["Runs…", "Gain map…", "Fig. 13"] {

@@ -63,8 +63,11 @@ pub struct H4App {
     cycles_recorded: u64,
     /// The Fig. 13 window's runs, while it is open.
     fig13: Option<crate::paper_torques::PaperTorques>,
-    /// The scene before the open lesson set its own (none after a reload mid-lesson).
+    /// The scene before the open lesson set its own (none after a reload mid-lesson, or once a
+    /// link has set another).
     before_lesson: Option<crate::lessons::SceneSettings>,
+    /// The last link opened in the running app.
+    opened_link: Option<String>,
     /// The app's own CPU time per frame.
     frame_clock: FrameClock,
     /// The workspace slice through the target (kinematic mode, when shown).
@@ -118,7 +121,7 @@ impl H4App {
         cc.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         let link = page_link();
         let mut app = Self::from_storage(cc.storage, link.as_deref());
-        if link.is_some_and(|l| !l.trim_start_matches('#').is_empty()) {
+        if link.as_deref().is_some_and(is_link) {
             // Read once: from now on the settings persist as usual, so a reload keeps the
             // user's changes instead of reapplying the link (or its error notice).
             clear_page_link();
@@ -151,9 +154,7 @@ impl H4App {
 
     /// An app without a GPU (the 3D view shows a note): for tests and headless use.
     pub fn headless(settings: Settings) -> Self {
-        let mut settings = settings.sanitized();
-        // A stored lesson that no longer exists is dropped, a stale step pulled back.
-        settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);
+        let settings = usable(settings);
         let robot = Robot::new(Params::default()).ok();
         let kinematic = robot
             .as_ref()
@@ -175,6 +176,7 @@ impl H4App {
             highlight: None,
             fig13: None,
             before_lesson: None,
+            opened_link: None,
             runs: crate::run_library::RunLibrary::default(),
             runs_open: false,
             cycles_recorded: 0,
@@ -203,10 +205,7 @@ impl H4App {
     /// Starts from stored settings, overridden by a scenario link (the URL fragment) if any.
     /// A link that cannot be read loads the defaults and says so.
     pub fn from_link(stored: Settings, link: Option<&str>) -> Self {
-        let link = link
-            .map(str::trim)
-            .filter(|l| !l.trim_start_matches('#').is_empty());
-        let Some(link) = link else {
+        let Some(link) = link.map(str::trim).filter(|l| is_link(l)) else {
             return Self::headless(stored);
         };
         match link::decode(link, &stored) {
@@ -226,14 +225,15 @@ impl H4App {
     }
 
     /// A scenario link opened in the running app (pasted into the address bar of an open tab):
-    /// its scenario, restarted; a link that cannot be read changes nothing and says so.
-    pub fn open_link(&mut self, link: &str) {
+    /// its scenario, checked as at start-up, restarted; it is now what an open lesson gives
+    /// back when it closes. A link that cannot be read changes nothing and says so.
+    pub fn open_link(&mut self, ctx: &egui::Context, link: &str) {
         match link::decode(link, &self.settings) {
             Ok(settings) => {
-                self.settings = settings;
+                self.settings = usable(settings);
+                self.before_lesson = None;
                 self.restart_from_settings();
-                self.notices
-                    .push(Notice::info("Link opened: its scenario is loaded."));
+                self.tell(ctx, "Link opened: its scenario is loaded.");
             }
             Err(e) => self.notices.push(Notice::error(format!(
                 "This link could not be used ({e}); nothing was changed."
@@ -860,8 +860,6 @@ impl H4App {
         }
     }
 
-    /// Goes to a lesson step and sets its scene up (mode, target, working mode, camera, views),
-    /// or closes the lesson and leaves the scene as it is.
     /// Opens a lesson's step (setting its scene), or closes the lesson (giving back the scene
     /// from before it opened).
     fn open_lesson(&mut self, progress: Option<crate::settings::LessonProgress>) {
@@ -938,10 +936,14 @@ impl H4App {
 impl eframe::App for H4App {
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
         // A link pasted into the open tab (the fragment is cleared once read, so any fragment
-        // is a new one; eframe repaints on `hashchange`).
-        if let Some(link) = page_link().filter(|l| !l.trim_start_matches('#').is_empty()) {
+        // is a new one; eframe repaints on `hashchange`). Remembered, so a fragment the browser
+        // would not clear is not opened again every frame.
+        if let Some(link) = page_link().filter(|l| is_link(l)) {
             clear_page_link();
-            self.open_link(&link);
+            if self.opened_link.as_deref() != Some(link.as_str()) {
+                self.open_link(ctx, &link);
+                self.opened_link = Some(link);
+            }
         }
         self.tick(ctx);
         // Stored a little after a change (`autosave.rs`), not only every 30 s.
@@ -979,6 +981,19 @@ pub(crate) fn sentence(text: &str) -> String {
     chars.next().map_or_else(String::new, |first| {
         first.to_uppercase().chain(chars).collect()
     })
+}
+
+/// Settings as the app can use them: sanitized, and a lesson that no longer exists dropped, a
+/// stale step pulled back (stored settings and links alike).
+fn usable(settings: Settings) -> Settings {
+    let mut settings = settings.sanitized();
+    settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);
+    settings
+}
+
+/// Whether a URL fragment holds a link (more than the `#`).
+fn is_link(fragment: &str) -> bool {
+    !fragment.trim().trim_start_matches('#').is_empty()
 }
 
 /// The scenario link in the page URL (its fragment), if any.

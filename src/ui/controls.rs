@@ -49,7 +49,7 @@ pub struct PlaybackRects {
 }
 
 const AMBER: egui::Color32 = egui::Color32::from_rgb(235, 180, 70);
-const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+use super::WARNING_RED as RED;
 
 /// The control's tooltip; and an outline when the help points at it.
 pub fn explained(

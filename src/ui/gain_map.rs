@@ -252,10 +252,10 @@ fn heat_map_ui(
     }
     axes_labels(&painter, grid, &spec);
     if let Some((lo, hi)) = range {
-        let decimals = scale_decimals(hi);
+        let (lo, hi) = (scale_end(lo), scale_end(hi));
         ui.label(
             egui::RichText::new(format!(
-                "colour, {title}: {lo:.decimals$} (dark) to {hi:.decimals$} (light), log scale; unstable cells left out"
+                "colour, {title}: {lo} (dark) to {hi} (light), log scale; unstable cells left out"
             ))
             .small(),
         );
@@ -359,14 +359,20 @@ fn mark(
     );
 }
 
-/// Decimals for both ends of a colour scale ending at `hi`: three significant digits of it.
-fn scale_decimals(hi: f64) -> usize {
-    match hi.abs() {
-        h if h >= 100.0 => 0,
-        h if h >= 10.0 => 1,
-        h if h >= 1.0 => 2,
-        _ => 3,
+/// An end of a colour scale with three significant digits (no float noise, and the lower end
+/// of a log scale never rounded to "0").
+fn scale_end(v: f64) -> String {
+    if !v.is_finite() {
+        return "—".to_owned();
     }
+    let decimals = match v.abs() {
+        a if a >= 100.0 => 0,
+        a if a >= 10.0 => 1,
+        a if a >= 1.0 => 2,
+        a if a > 0.0 && a < 1.0 => (2.0 - a.log10().floor()).clamp(3.0, 9.0) as usize,
+        _ => 3,
+    };
+    format!("{v:.decimals$}")
 }
 
 /// A number with at most three decimals, trailing zeros dropped ("10", "0.153", "2.5").
@@ -432,10 +438,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_colour_scale_has_one_number_of_decimals() {
+    fn a_colour_scale_end_has_three_significant_digits() {
         assert_eq!(
-            [293.66, 14.0, 4.229, 0.153, f64::NAN].map(scale_decimals),
-            [0, 1, 2, 3, 3]
+            [293.66, 14.0, 4.229, 0.153, 0.00153, f64::NAN].map(scale_end),
+            ["294", "14.0", "4.23", "0.153", "0.00153", "—"]
         );
     }
 

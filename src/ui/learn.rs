@@ -28,7 +28,7 @@ pub fn learn_ui(
                 lesson_picker(ui, progress, out);
                 if ui
                     .small_button("Close")
-                    .on_hover_text("Leave the lesson; the scene stays")
+                    .on_hover_text("Leave the lesson: back to the scene from before it")
                     .clicked()
                 {
                     out.push(Command::OpenLesson(None));

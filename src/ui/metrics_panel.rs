@@ -22,7 +22,7 @@ fn label(ui: &mut egui::Ui, text: &str) {
     }
 }
 
-const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+use super::WARNING_RED as RED;
 
 fn row(ui: &mut egui::Ui, text: &str, value: String) {
     flagged_row(ui, text, value, None);
@@ -163,7 +163,12 @@ mod tests {
             m
         };
         assert_eq!(saturation_warning(&at(0.0)), None);
-        assert_eq!(saturation_warning(&at(0.2)), None);
+        assert_eq!(
+            saturation_warning(&at(0.25)),
+            None,
+            "a quarter is the gain map's limit"
+        );
+        assert!(saturation_warning(&at(0.26)).is_some());
         let words = saturation_warning(&at(1.0)).expect("a warning");
         assert!(
             words.starts_with("At the torque limit 100 % of the cycle"),

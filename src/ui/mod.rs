@@ -30,3 +30,6 @@ pub use plots::{
 pub use runs::{overlay_colour, runs_ui};
 pub use target_panel::{target_ui, TargetView};
 pub use timeline::{timeline_ui, TimelineRects, TimelineView};
+
+/// What is wrong or over a limit: errors, a halted run, a figure beyond the robot's limits.
+const WARNING_RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);

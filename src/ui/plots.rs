@@ -301,7 +301,13 @@ fn path_chart_ui(
 ) -> (egui::Rect, Option<u16>) {
     let requested = view.path_error_scale;
     let mut picked = requested;
-    let scale = readable_path_scale(requested, view.history.path.max_error_mm(from, to));
+    // The overlaid runs are drawn at the same magnification, so their errors count too.
+    let max_error_mm = view
+        .overlays
+        .iter()
+        .map(|o| o.signals.max_path_error_mm())
+        .fold(view.history.path.max_error_mm(from, to), f64::max);
+    let scale = readable_path_scale(requested, max_error_mm);
     let title = "Plate path in x–z (mm)";
     if !one_line {
         title_ui(ui, title);
@@ -758,8 +764,14 @@ const PATH_X_LABEL_SPACING: core::ops::RangeInclusive<f32> = 40.0..=50.0;
 /// The x–z path's x axis: labels at least 50 points apart (see [`PATH_X_LABEL_SPACING`]).
 #[allow(clippy::needless_pass_by_value)] // the signature egui_plot asks for
 fn path_spacer_x(input: GridInput) -> Vec<GridMark> {
-    nice_marks(&input, f64::from(*PATH_X_LABEL_SPACING.end()) / 8.0)
+    nice_marks(
+        &input,
+        f64::from(*PATH_X_LABEL_SPACING.end()) / PLOT_GRID_SPACING_PT,
+    )
 }
+
+/// egui_plot's smallest grid spacing (points): `GridInput::base_step_size` in data units.
+const PLOT_GRID_SPACING_PT: f64 = 8.0;
 
 /// A tick's label with as many decimals as its step needs: a 0.5 step shows "−0.5", where
 /// egui_plot's default (decimals from the rounded log of the step) shows "−0" and "−1".

@@ -27,7 +27,7 @@ pub struct TargetView<'a> {
     pub adept: bool,
 }
 
-const RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);
+use super::WARNING_RED as RED;
 
 /// Number in a widget, or a dash when not finite (nothing shows NaN); never "-0.0".
 fn fmt(v: f64, decimals: usize) -> String {

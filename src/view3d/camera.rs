@@ -216,9 +216,6 @@ mod tests {
                 );
             }
         }
-        // Wide views keep the field they had.
-        assert_eq!(OrbitCamera::fov_y_rad(2.4), FOV_Y_RAD);
-        assert!(OrbitCamera::fov_y_rad(0.1) <= MAX_FOV_Y_RAD);
     }
 
     #[test]

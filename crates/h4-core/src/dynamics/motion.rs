@@ -26,8 +26,8 @@ impl<'a> MotionKinematics<'a> {
         Ok(Self::from_inverse(configuration, a_inverse, theta_dot))
     }
 
-    /// [`Self::new`] from A⁻¹ already at hand (the singularity already checked), so a hot
-    /// caller need not copy the result out of a `Result`.
+    /// [`Self::new`] from A⁻¹ already at hand: the singularity checked once for J and J̇θ̇, and
+    /// nothing for a hot caller to copy out of a `Result`.
     pub(crate) fn from_inverse(
         configuration: &'a Configuration,
         a_inverse: &DMat4,

@@ -105,3 +105,45 @@ fn joint_rates(
         configuration.joint_accelerations(theta_dot, plate.velocity, plate.acceleration)?;
     Ok((theta_dot, theta_ddot))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trajectory::{AdeptCycle, PlateTrajectory};
+    use crate::Params;
+    use glam::DVec3;
+
+    /// The simulator's reference, built in place over the last one, is the public one field
+    /// for field, and refuses what that refuses, with the same error.
+    #[test]
+    fn a_reference_built_in_place_is_the_fresh_one() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let cycle = PlateTrajectory::Adept(AdeptCycle::new(0.84).unwrap());
+        let mode = WorkingMode::ELBOW_OUT;
+        let mut in_place = robot.joint_reference(&cycle.sample(0.0), mode).unwrap();
+        for k in 1..=84 {
+            let sample = cycle.sample(f64::from(k) * 0.01);
+            let fresh = robot.joint_reference(&sample, mode).unwrap();
+            robot
+                .joint_reference_into(&sample, mode, &mut in_place)
+                .unwrap();
+            assert_eq!(in_place, fresh, "sample {k}");
+        }
+        // Refused by IK (out of reach) and by the conditioning (α = 90°: the parallel
+        // singularity), the same way.
+        let far = PlatePose::new(DVec3::new(0.0, 0.0, -1.2), 0.0);
+        let turned = PlatePose::new(DVec3::new(0.0, 0.0, -0.52), 90_f64.to_radians());
+        for (pose, singular) in [(far, false), (turned, true)] {
+            let sample = CartesianSample::at_rest(pose);
+            let fresh = robot.joint_reference(&sample, mode).err();
+            assert_eq!(
+                matches!(fresh, Some(ReferenceError::Singular(_))),
+                singular,
+                "{fresh:?}"
+            );
+            assert!(fresh.is_some());
+            let built = robot.joint_reference_into(&sample, mode, &mut in_place);
+            assert_eq!(built.err(), fresh);
+        }
+    }
+}
