@@ -313,3 +313,30 @@ fn windows_leave_the_top_bar_in_sight() {
         );
     }
 }
+
+/// Beside the plots (1280 × 800: no side panel), every row of a cycle's metrics fits the cell
+/// above the status bar; none is left below the fold of its scroll area.
+#[test]
+fn every_metrics_row_fits_its_cell_beside_the_plots() {
+    let settings = Settings {
+        looping: false,
+        playback_speed: 1.0,
+        ..Settings::default()
+    };
+    let mut h = support::harness(H4App::headless(settings));
+    h.run_steps(1);
+    h.get_by_label("Play").click();
+    h.run_steps(2);
+    let mut frames = 0;
+    while h.state().is_playing() && frames < 400 {
+        h.run_steps(5);
+        frames += 5;
+    }
+    h.get_by_label_contains("Last complete cycle (#1)");
+    let status_bar_top = h.get_by_label("Replay").rect().top();
+    let last_row = h.get_by_label("over rated speed").rect().bottom();
+    assert!(
+        last_row <= status_bar_top,
+        "the last row ends at y = {last_row}, the status bar starts at {status_bar_top}"
+    );
+}

@@ -42,7 +42,7 @@ impl H4App {
                     .default_size(230.0)
                     .min_size(230.0)
                     .show(ui, |ui| {
-                        egui::ScrollArea::vertical().show(ui, |ui| self.metrics_ui(ui));
+                        egui::ScrollArea::vertical().show(ui, |ui| self.metrics_ui(ui, false));
                     });
             }
             // Without the side panel the metrics take a cell beside the plots.
@@ -444,7 +444,8 @@ impl H4App {
     }
 
     /// The metrics of the run, titled by what they cover in this mode.
-    fn metrics_ui(&self, ui: &mut egui::Ui) {
+    /// The metrics in the side panel, or `compact` in a plot cell.
+    fn metrics_ui(&self, ui: &mut egui::Ui, compact: bool) {
         let max_torque = self.limits().max_torque_nm;
         let why = self.runner.error.as_ref().map(|e| self.halt_message(e));
         let scope = match (&self.runner.error, why.as_deref()) {
@@ -458,7 +459,7 @@ impl H4App {
                 cycle_s: self.settings.cycle_time_s,
             },
         };
-        ui::metrics_ui(ui, &self.runner.metrics, &scope, max_torque);
+        ui::metrics_ui(ui, &self.runner.metrics, &scope, max_torque, compact);
     }
 
     /// The plots, sharing out the height left below the 3D view. Returns each plot's rectangle.
@@ -537,7 +538,7 @@ impl H4App {
                     ui.spacing_mut().item_spacing.y = 1.0;
                     egui::ScrollArea::vertical()
                         .id_salt("metrics_beside")
-                        .show(ui, |ui| self.metrics_ui(ui));
+                        .show(ui, |ui| self.metrics_ui(ui, true));
                 });
                 let (rects, path_scale) = ui::plots_ui(ui, view, extra);
                 if let Some(k) = path_scale {

@@ -44,43 +44,46 @@ fn flagged_row(ui: &mut egui::Ui, text: &str, value: String, why: Option<String>
     ui.end_row();
 }
 
-fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64) {
+/// Row spacing of the grid in a plot cell (points), where every row must fit its height.
+const COMPACT_ROW_SPACING: f32 = 0.0;
+
+fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64, compact: bool) {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
     let [max_e, rms_e, plate, torque, saturated, speed, over] = LABELS;
-    egui::Grid::new(id)
-        .num_columns(2)
-        .striped(true)
-        .show(ui, |ui| {
-            row(
-                ui,
-                max_e,
-                format!("{:.2}", finite(m.worst_joint_error_rad() * 1e3)),
-            );
-            let rms = m.worst_rms_joint_error_rad();
-            row(ui, rms_e, format!("{:.2}", finite(rms * 1e3)));
-            let plate_max = m.worst_plate_error_m();
-            row(ui, plate, format!("{:.2}", finite(plate_max * 1e3)));
-            let peak = m.worst_torque_nm();
-            let above =
-                (peak > max_torque_nm).then(|| format!("Above the ±{max_torque_nm:.0} N·m limit"));
-            flagged_row(ui, torque, format!("{:.2}", finite(peak)), above);
-            let share = m.saturated_fraction;
-            let limited = (share > 0.0).then(|| {
-                "The motors were at their torque limit for this share of the time".to_owned()
-            });
-            flagged_row(
-                ui,
-                saturated,
-                format!("{:.1} %", finite(share * 100.0)),
-                limited,
-            );
-            row(ui, speed, format!("{:.1}", finite(m.peak_speed_rad_s)));
-            let share = m.over_speed_fraction;
-            let fast = (share > 0.0).then(|| {
-                "The motors ran above their rated speed for this share of the time".to_owned()
-            });
-            flagged_row(ui, over, format!("{:.1} %", finite(share * 100.0)), fast);
+    let mut grid = egui::Grid::new(id).num_columns(2).striped(true);
+    if compact {
+        grid = grid.spacing([ui.spacing().item_spacing.x, COMPACT_ROW_SPACING]);
+    }
+    grid.show(ui, |ui| {
+        row(
+            ui,
+            max_e,
+            format!("{:.2}", finite(m.worst_joint_error_rad() * 1e3)),
+        );
+        let rms = m.worst_rms_joint_error_rad();
+        row(ui, rms_e, format!("{:.2}", finite(rms * 1e3)));
+        let plate_max = m.worst_plate_error_m();
+        row(ui, plate, format!("{:.2}", finite(plate_max * 1e3)));
+        let peak = m.worst_torque_nm();
+        let above =
+            (peak > max_torque_nm).then(|| format!("Above the ±{max_torque_nm:.0} N·m limit"));
+        flagged_row(ui, torque, format!("{:.2}", finite(peak)), above);
+        let share = m.saturated_fraction;
+        let limited = (share > 0.0)
+            .then(|| "The motors were at their torque limit for this share of the time".to_owned());
+        flagged_row(
+            ui,
+            saturated,
+            format!("{:.1} %", finite(share * 100.0)),
+            limited,
+        );
+        row(ui, speed, format!("{:.1}", finite(m.peak_speed_rad_s)));
+        let share = m.over_speed_fraction;
+        let fast = (share > 0.0).then(|| {
+            "The motors ran above their rated speed for this share of the time".to_owned()
         });
+        flagged_row(ui, over, format!("{:.1} %", finite(share * 100.0)), fast);
+    });
 }
 
 /// The warning when the last complete cycle spent more than
@@ -107,13 +110,18 @@ pub enum MetricsScope<'a> {
     Halted { t_s: f64, why: &'a str },
 }
 
+/// The metrics; `compact` in a plot cell, whose height the rows must fit: no heading of its own
+/// (the first line says what the figures are) and no space between the rows.
 pub fn metrics_ui(
     ui: &mut egui::Ui,
     metrics: &CycleMetrics,
     scope: &MetricsScope<'_>,
     max_torque_nm: f64,
+    compact: bool,
 ) {
-    ui.heading("Metrics");
+    if !compact {
+        ui.heading("Metrics");
+    }
     if let MetricsScope::Halted { t_s, why } = scope {
         ui.colored_label(RED, format!("Run halted at t = {t_s:.3} s: {why}"));
     }
@@ -121,8 +129,13 @@ pub fn metrics_ui(
         ui.colored_label(RED, warning);
     }
     if let Some(last) = &metrics.last {
-        ui.label(format!("Last complete cycle (#{})", metrics.completed));
-        metrics_grid(ui, "metrics_last", last, max_torque_nm);
+        let title = format!("Last complete cycle (#{})", metrics.completed);
+        if compact {
+            ui.strong(format!("Metrics · {title}"));
+        } else {
+            ui.label(title);
+        }
+        metrics_grid(ui, "metrics_last", last, max_torque_nm, compact);
     }
     let done = metrics.current.simulated_s;
     let title = match scope {
@@ -146,7 +159,13 @@ pub fn metrics_ui(
             .id_salt("metrics_in_progress")
             .default_open(metrics.last.is_none())
             .show(ui, |ui| {
-                metrics_grid(ui, "metrics_current", &metrics.current, max_torque_nm);
+                metrics_grid(
+                    ui,
+                    "metrics_current",
+                    &metrics.current,
+                    max_torque_nm,
+                    compact,
+                );
             });
     }
 }
