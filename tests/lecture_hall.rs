@@ -89,8 +89,8 @@ fn a_late_command_is_in_the_stability_warning() {
     assert!(h.query_by_label_contains("Unstable: the run").is_none());
 }
 
-#[test]
-fn without_looping_a_finished_cycle_is_reported_as_complete() {
+/// The app at real-time speed without looping, on its first frame.
+fn one_cycle_app() -> egui_kittest::Harness<'static, H4App> {
     let settings = Settings {
         looping: false,
         playback_speed: 1.0,
@@ -98,7 +98,11 @@ fn without_looping_a_finished_cycle_is_reported_as_complete() {
     };
     let mut h = support::harness(H4App::headless(settings));
     h.run_steps(1);
-    h.get_by_label_contains("No cycle run yet");
+    h
+}
+
+/// Presses Play and runs frames until playback stops (at most 400).
+fn play_until_stopped(h: &mut egui_kittest::Harness<'static, H4App>) {
     h.get_by_label("Play").click();
     h.run_steps(2);
     assert!(h.state().is_playing());
@@ -107,6 +111,13 @@ fn without_looping_a_finished_cycle_is_reported_as_complete() {
         h.run_steps(5);
         frames += 5;
     }
+}
+
+#[test]
+fn without_looping_a_finished_cycle_is_reported_as_complete() {
+    let mut h = one_cycle_app();
+    h.get_by_label_contains("No cycle run yet");
+    play_until_stopped(&mut h);
     let app = h.state();
     assert!(!app.is_playing(), "playback stops at the cycle's end");
     let t = app.sim_time_s();
@@ -318,20 +329,8 @@ fn windows_leave_the_top_bar_in_sight() {
 /// above the status bar; none is left below the fold of its scroll area.
 #[test]
 fn every_metrics_row_fits_its_cell_beside_the_plots() {
-    let settings = Settings {
-        looping: false,
-        playback_speed: 1.0,
-        ..Settings::default()
-    };
-    let mut h = support::harness(H4App::headless(settings));
-    h.run_steps(1);
-    h.get_by_label("Play").click();
-    h.run_steps(2);
-    let mut frames = 0;
-    while h.state().is_playing() && frames < 400 {
-        h.run_steps(5);
-        frames += 5;
-    }
+    let mut h = one_cycle_app();
+    play_until_stopped(&mut h);
     h.get_by_label_contains("Last complete cycle (#1)");
     let status_bar_top = h.get_by_label("Replay").rect().top();
     let last_row = h.get_by_label("over rated speed").rect().bottom();
