@@ -66,7 +66,7 @@ pub struct H4App {
     /// The scene before the open lesson set its own (none after a reload mid-lesson, or once a
     /// link has set another).
     before_lesson: Option<crate::lessons::SceneSettings>,
-    /// The last link opened in the running app.
+    /// The link opened from the URL fragment, while the fragment still holds it.
     opened_link: Option<String>,
     /// The app's own CPU time per frame.
     frame_clock: FrameClock,
@@ -935,15 +935,13 @@ impl H4App {
 
 impl eframe::App for H4App {
     fn logic(&mut self, ctx: &egui::Context, frame: &mut eframe::Frame) {
-        // A link pasted into the open tab (the fragment is cleared once read, so any fragment
-        // is a new one; eframe repaints on `hashchange`). Remembered, so a fragment the browser
-        // would not clear is not opened again every frame.
-        if let Some(link) = page_link().filter(|l| is_link(l)) {
+        // A link pasted into the open tab (eframe repaints on `hashchange`).
+        let fragment = page_link().filter(|l| is_link(l));
+        if fragment.is_some() {
             clear_page_link();
-            if self.opened_link.as_deref() != Some(link.as_str()) {
-                self.open_link(ctx, &link);
-                self.opened_link = Some(link);
-            }
+        }
+        if let Some(link) = link_to_open(fragment, &mut self.opened_link) {
+            self.open_link(ctx, &link);
         }
         self.tick(ctx);
         // Stored a little after a change (`autosave.rs`), not only every 30 s.
@@ -989,6 +987,17 @@ fn usable(settings: Settings) -> Settings {
     let mut settings = settings.sanitized();
     settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);
     settings
+}
+
+/// The link to open from the URL fragment this frame. The fragment is cleared once read, so one
+/// that is still there the next frame (a browser that would not clear it) is not opened again;
+/// once it is gone, the same link pasted later opens again.
+fn link_to_open(fragment: Option<String>, opened: &mut Option<String>) -> Option<String> {
+    if fragment == *opened {
+        return None;
+    }
+    opened.clone_from(&fragment);
+    fragment
 }
 
 /// Whether a URL fragment holds a link (more than the `#`).
@@ -1041,4 +1050,25 @@ fn page_base_url() -> String {
 #[cfg(not(target_arch = "wasm32"))]
 fn page_base_url() -> String {
     String::new()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::link_to_open;
+
+    /// A link in the fragment opens once while it stays there, and again when pasted anew after
+    /// the fragment was cleared.
+    #[test]
+    fn a_fragment_opens_its_link_once_and_again_when_pasted_anew() {
+        let mut opened = None;
+        let link = || Some("#v=1&tc_s=0.6".to_owned());
+        assert_eq!(link_to_open(link(), &mut opened), link());
+        assert_eq!(
+            link_to_open(link(), &mut opened),
+            None,
+            "not cleared: not again"
+        );
+        assert_eq!(link_to_open(None, &mut opened), None, "cleared");
+        assert_eq!(link_to_open(link(), &mut opened), link(), "pasted anew");
+    }
 }
