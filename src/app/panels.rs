@@ -443,8 +443,8 @@ impl H4App {
         parts.join(" · ")
     }
 
-    /// The metrics of the run, titled by what they cover in this mode.
-    /// The metrics in the side panel, or `compact` in a plot cell.
+    /// The metrics of the run, titled by what they cover in this mode: in the side panel, or
+    /// `compact` in a plot cell.
     fn metrics_ui(&self, ui: &mut egui::Ui, compact: bool) {
         let max_torque = self.limits().max_torque_nm;
         let why = self.runner.error.as_ref().map(|e| self.halt_message(e));

@@ -369,7 +369,7 @@ fn scale_end(v: f64) -> String {
         a if a >= 100.0 => 0,
         a if a >= 10.0 => 1,
         a if a >= 1.0 => 2,
-        a if a > 0.0 && a < 1.0 => (2.0 - a.log10().floor()).clamp(3.0, 9.0) as usize,
+        a if a > 0.0 => (2.0 - a.log10().floor()).clamp(3.0, 9.0) as usize,
         _ => 3,
     };
     format!("{v:.decimals$}")

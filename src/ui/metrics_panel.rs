@@ -2,6 +2,7 @@
 
 use h4_core::Metrics;
 
+use super::WARNING_RED as RED;
 use crate::runner::CycleMetrics;
 
 /// The rows' labels, each explained in the glossary ([`crate::help::meaning`]).
@@ -21,8 +22,6 @@ fn label(ui: &mut egui::Ui, text: &str) {
         response.on_hover_text(meaning);
     }
 }
-
-use super::WARNING_RED as RED;
 
 fn row(ui: &mut egui::Ui, text: &str, value: String) {
     flagged_row(ui, text, value, None);
