@@ -85,7 +85,7 @@ fn whole_cycle(c: &mut Criterion) {
         });
     }
     // The plant steps of the default cycle alone, without the start-of-run checks (the
-    // trajectory's reachability at 400 points): the cost per simulated second of a run that
+    // trajectory's reachability at 201 points over its outgoing pass): the cost per simulated second of a run that
     // goes on, as in the app.
     let cycle = AdeptCycle::new(0.84).unwrap();
     group.bench_function("dynamic_0.84s_steps_only", |b| {

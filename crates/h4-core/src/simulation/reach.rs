@@ -1,12 +1,12 @@
 //! Whether a plate trajectory stays within reach: IK in the working mode, clear of both
-//! singularities and within the physical limits, sampled finely over one pass.
+//! singularities and within the physical limits, sampled finely over the poses of one pass.
 
 use super::SimError;
 use crate::kinematics::{Robot, WorkingMode};
 use crate::params::{Geometry, Limits, Params};
 use crate::trajectory::PlateTrajectory;
 
-/// Points checked along a trajectory before it is accepted.
+/// Points a whole pass would be checked at before it is accepted: the spacing of the check.
 const REACH_CHECK_SAMPLES: usize = 400;
 
 /// The last trajectory found within reach, keyed on the robot's geometry and limits and the
@@ -64,15 +64,18 @@ impl ReachCache {
     }
 }
 
-/// Checks that the trajectory stays reachable, sampled finely over one pass.
+/// Checks that the trajectory stays reachable, sampled finely over the part of a pass that
+/// holds all its poses ([`PlateTrajectory::pose_span_s`]: reach depends on the pose alone), at
+/// the spacing of [`REACH_CHECK_SAMPLES`] over a pass.
 pub(crate) fn check_reachable(
     robot: &Robot,
     trajectory: &PlateTrajectory,
     mode: WorkingMode,
 ) -> Result<(), SimError> {
-    let duration = trajectory.duration_s();
-    let n = if duration > 0.0 {
-        REACH_CHECK_SAMPLES
+    let span = trajectory.pose_span_s();
+    let n = if span > 0.0 {
+        let share = (span / trajectory.duration_s()).clamp(0.0, 1.0);
+        (REACH_CHECK_SAMPLES as f64 * share).ceil() as usize
     } else {
         0
     };
@@ -80,7 +83,7 @@ pub(crate) fn check_reachable(
         let t_s = if n == 0 {
             0.0
         } else {
-            duration * k as f64 / n as f64
+            span * k as f64 / n as f64
         };
         robot
             .trackable_configuration(&trajectory.sample(t_s).pose, mode)

@@ -115,6 +115,14 @@ impl AdeptCycle {
         0.5 * (self.cycle_time_s - 2.0 * self.dwell_s)
     }
 
+    /// The dwell at S and the move to E (s). The return move retraces this path backwards:
+    /// every segment's law is symmetric in time (s(1 − τ) = 1 − s(τ)) and the segments sit
+    /// symmetrically in a move, so the pose at u of the return is the outgoing one's at 1 − u,
+    /// and this first part of a cycle already holds every pose of it.
+    pub fn outgoing_pass_s(&self) -> f64 {
+        self.dwell_s + self.move_time_s()
+    }
+
     /// Bound on |α| at S and E (exclusive): the plate's parallel singularity, det A = 0, lies
     /// at α = ±90° (h4-model.md, Velocity model; ±90.5° at the centre), and the plate cannot
     /// pass it.
@@ -225,6 +233,36 @@ mod tests {
         assert!((mid.velocity.x - 1.875 * 0.30 / 0.24).abs() < 1e-9);
         let e = c.sample(0.43);
         assert!((e.pose.position.x - 0.15).abs() < 1e-12 && e.velocity.length() == 0.0);
+    }
+
+    /// The return move passes through the outgoing one's poses in reverse, for every law,
+    /// corner rounding and turn: what [`AdeptCycle::outgoing_pass_s`] claims.
+    #[test]
+    fn the_return_move_retraces_the_outgoing_one() {
+        let laws = [
+            MotionLaw::Quintic,
+            MotionLaw::Cycloidal,
+            MotionLaw::TrapezoidalVelocity {
+                accel_fraction: 0.3,
+            },
+        ];
+        for law in laws {
+            for (overlap, rotation) in [(0.0, 0.0), (0.1, 0.0), (0.0, 1.2), (0.15, -0.7)] {
+                let mut c = AdeptCycle::with_rotation(0.84, rotation).unwrap();
+                c.law = law;
+                c.corner_overlap = overlap;
+                let (pass, tm) = (c.outgoing_pass_s(), c.move_time_s());
+                for k in 0..=200 {
+                    let tau = tm * k as f64 / 200.0;
+                    let back = c.sample(pass + c.dwell_s + tau).pose.to_vec4();
+                    let there = c.sample(pass - tau).pose.to_vec4();
+                    assert!(
+                        (back - there).abs().max_element() < 1e-12,
+                        "{law:?}, overlap {overlap}, turn {rotation}, τ = {tau}: {back} vs {there}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

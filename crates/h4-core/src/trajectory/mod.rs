@@ -76,6 +76,16 @@ impl PlateTrajectory {
         }
     }
 
+    /// The first part of a pass that holds every pose of the pass (s): all of a move, the
+    /// Adept cycle's outgoing half ([`AdeptCycle::outgoing_pass_s`]: the return retraces it).
+    pub fn pose_span_s(&self) -> f64 {
+        match self {
+            Self::Hold(_) => 0.0,
+            Self::Adept(a) => a.outgoing_pass_s(),
+            Self::Move(m) => m.duration_s(),
+        }
+    }
+
     /// Desired X, Ẋ, Ẍ at time t. The Adept cycle repeats; a move holds its end pose.
     pub fn sample(&self, t_s: f64) -> CartesianSample {
         match self {
