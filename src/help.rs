@@ -511,10 +511,10 @@ pub const ABOUT_H4: &[Section] = &[
     },
     Section {
         title: "Inverse kinematics",
-        body: "From the plate pose X to the motor angles θ, one leg at a time: the rod of length M must join the elbow Bi to its point Ci on the plate (eq. 1). λ, ρ, μ are Ci in motor i's frame, L is the arm length. The ± gives each leg two roots: elbow out (−, the H4's working mode; 36.3° at home) or elbow in (+). No real root: out of reach.",
+        body: "From the plate pose X to the motor angles θ, one leg at a time: the rod of length M must join the elbow B_i to its point C_i on the plate (eq. 1). λ, ρ, μ are C_i in motor i's frame, L is the arm length. The ± gives each leg two roots: elbow out (−, the H4's working mode; 36.3° at home) or elbow in (+). No real root: out of reach.",
         equations: &[
-            "|Bi Ci|² = M²   (eq. 1)",
-            "θi = 2·atan((−μ ± √(μ² + λ² − W²)) / (λ + W))   (eq. 2)",
+            "|B_i C_i|² = M²   (eq. 1)",
+            "θ_i = 2·atan((−μ ± √(μ² + λ² − W²)) / (λ + W))   (eq. 2)",
             "W = (L² − M² + λ² + ρ² + μ²) / (2L)",
         ],
         controls: &[
@@ -532,7 +532,7 @@ pub const ABOUT_H4: &[Section] = &[
     Section {
         title: "Forward kinematics",
         body: "From the motor angles to the plate pose: no formula is known, so eq. 1 is solved by Newton–Raphson from the last pose (paper §3.3). The same angles can close with several plates, the assembly modes; only the one reached from home is the real robot.",
-        equations: &["|Ci(X) − Bi(θ)|² = M² for each leg i   (eq. 1)"],
+        equations: &["|C_i(X) − B_i(θ)|² = M² for each leg i   (eq. 1)"],
         controls: &[Control::ShowAssemblyModes, Control::AssemblyModePick],
     },
     Section {

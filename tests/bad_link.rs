@@ -80,14 +80,15 @@ fn a_link_during_a_lesson_is_kept_when_it_closes() {
     let ctx = h.ctx.clone();
     h.state_mut()
         .open_link(&ctx, "#v=1&mode=follow&tc_s=0.6&lesson=0.99");
+    // A lesson shows beside the kinematic view only: the link's lesson wins over its mode.
+    assert_eq!(h.state().settings().mode, h4_sim::Mode::Kinematic);
     h.run_steps(3);
     let lesson = h.state().settings().lesson.expect("still in the lesson");
     assert!(lesson.step < 99, "pulled back: {lesson:?}");
-    // The lesson's panel sits beside the kinematic view; the top bar's Learn closes it here.
-    h.get_by_label("Learn").click();
+    h.get_by_label("Close").click();
     h.run_steps(3);
     assert_eq!(h.state().settings().lesson, None);
-    // Not the Adept cycle from before the lesson: the link's mode.
-    assert_eq!(h.state().settings().mode, h4_sim::Mode::FollowTarget);
+    // Not the Adept cycle from before the lesson: the link's scene.
+    assert_eq!(h.state().settings().mode, h4_sim::Mode::Kinematic);
     assert_eq!(h.state().settings().cycle_time_s, 0.6);
 }

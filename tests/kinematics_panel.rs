@@ -162,3 +162,28 @@ fn closing_a_lesson_gives_back_the_scene_before_it() {
     assert_eq!(after.camera, before.camera);
     assert_eq!(after.target, before.target);
 }
+
+/// A lesson lives beside the kinematic view: choosing a dynamic mode closes it (and says so),
+/// and a link that names a lesson and a dynamic mode opens the lesson, in the kinematic mode.
+#[test]
+fn a_lesson_is_never_open_out_of_sight() {
+    let mut h = support::harness(H4App::headless(Settings::default()));
+    h.run_steps(2);
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    h.get_by_label_contains("step 1 of");
+    h.get_by_label("Mode").click();
+    h.run_steps(2);
+    h.get_by_label("Dynamic: Adept cycle").click();
+    h.run_steps(3);
+    assert_eq!(h.state().settings().mode, Mode::Adept);
+    assert_eq!(h.state().settings().lesson, None);
+    h.get_by_label_contains("Lesson closed");
+
+    let linked =
+        h4_sim::decode_link("#v=1&mode=adept&lesson=0.1", &Settings::default()).expect("a link");
+    let mut h = support::harness(H4App::headless(linked));
+    h.run_steps(3);
+    assert_eq!(h.state().settings().mode, Mode::Kinematic);
+    h.get_by_label_contains("step 2 of");
+}

@@ -258,9 +258,9 @@ fn the_runs_table_keeps_one_row_per_setting_and_loads_one_back() {
         h.run_steps(5);
         frames += 5;
     }
-    h.get_by_label("Kd").click();
+    h.get_by_label("Kd (no unit)").click();
     h.run_steps(2);
-    h.get_by_label("Kd").type_text("1");
+    h.get_by_label("Kd (no unit)").type_text("1");
     h.key_press(Key::Enter);
     h.run_steps(2);
     let t_changed = h.state().sim_time_s();

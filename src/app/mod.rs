@@ -843,6 +843,13 @@ impl H4App {
 
     /// Switches mode, starting the new run where the robot is; `send` moves it to the target.
     fn set_mode(&mut self, mode: Mode, send: bool) {
+        if mode.is_dynamic() && self.settings.lesson.take().is_some() {
+            // A lesson lives beside the kinematic view; the mode chosen is where the class goes.
+            self.before_lesson = None;
+            self.notices.push(Notice::info(
+                "Lesson closed: lessons run in the kinematic mode. Learn opens them again.",
+            ));
+        }
         let from = self.displayed().map(|d| d.1);
         self.settings.mode = mode;
         self.runner.rebuild(&self.settings, from);
@@ -986,6 +993,10 @@ pub(crate) fn sentence(text: &str) -> String {
 fn usable(settings: Settings) -> Settings {
     let mut settings = settings.sanitized();
     settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);
+    if settings.lesson.is_some() {
+        // A lesson shows beside the kinematic view only (a link may name both).
+        settings.mode = Mode::Kinematic;
+    }
     settings
 }
 

@@ -307,7 +307,7 @@ fn gains_rows(ui: &mut egui::Ui, s: &mut Settings, h: Option<Control>) -> bool {
     );
     row(
         ui,
-        "Kd",
+        "Kd (no unit)",
         egui::DragValue::new(&mut g.kd)
             .range(Gains::KD_RANGE)
             .speed(0.05),

@@ -350,13 +350,11 @@ fn mark(
     } else {
         (offset, align)
     };
-    painter.text(
-        at + offset,
-        align,
-        text,
-        egui::FontId::proportional(12.0),
-        colour,
-    );
+    // On a dark plate: a light cell under a white or gold label would hide it.
+    let galley = painter.layout_no_wrap(text.to_owned(), egui::FontId::proportional(12.0), colour);
+    let rect = align.anchor_size(at + offset, galley.size());
+    painter.rect_filled(rect.expand(2.0), 2.0, Color32::from_black_alpha(180));
+    painter.galley(rect.min, galley, colour);
 }
 
 /// An end of a colour scale with three significant digits (no float noise, and the lower end

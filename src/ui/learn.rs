@@ -101,8 +101,9 @@ fn first_of(lesson: usize) -> Option<LessonProgress> {
 
 fn lesson_picker(ui: &mut egui::Ui, progress: LessonProgress, out: &mut Vec<Command>) {
     let current = LESSONS.get(progress.lesson).map_or("", |l| l.title);
+    let selected = format!("Lesson {}: {current}", progress.lesson + 1);
     egui::ComboBox::from_id_salt("lesson_picker")
-        .selected_text(format!("Lesson {}: {current}", progress.lesson + 1))
+        .selected_text(&selected)
         .show_ui(ui, |ui| {
             for (i, lesson) in LESSONS.iter().enumerate() {
                 let text = format!("{}. {}", i + 1, lesson.title);
@@ -110,5 +111,7 @@ fn lesson_picker(ui: &mut egui::Ui, progress: LessonProgress, out: &mut Vec<Comm
                     out.push(Command::OpenLesson(first_of(i)));
                 }
             }
-        });
+        })
+        .response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::Role::ComboBox, true, &selected));
 }

@@ -502,29 +502,29 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         .map(|w| (w[1][2] - w[0][2]) * N as f64)
         .collect();
     let series: [(&str, Vec<f64>, Color32); 4] = [
-        ("s", values.iter().map(|v| v[0]).collect(), MOTOR_COLORS[0]),
         (
-            "ds/dτ",
+            "position s",
+            values.iter().map(|v| v[0]).collect(),
+            MOTOR_COLORS[0],
+        ),
+        (
+            "velocity ds/dτ",
             values.iter().map(|v| v[1]).collect(),
             MOTOR_COLORS[1],
         ),
         (
-            "d²s/dτ²",
+            "acceleration d²s/dτ²",
             values.iter().map(|v| v[2]).collect(),
             MOTOR_COLORS[2],
         ),
-        ("jerk", jerk, MOTOR_COLORS[3]),
+        ("jerk d³s/dτ³", jerk, MOTOR_COLORS[3]),
     ];
     let peaks = series
         .each_ref()
         .map(|(_, ys, _)| ys.iter().map(|y| y.abs()).fold(0.0, f64::max));
     ui.horizontal_wrapped(|ui| {
         for ((name, _, colour), p) in series.iter().zip(peaks) {
-            ui.label(
-                egui::RichText::new(format!("— {name} (peak {p:.1})"))
-                    .small()
-                    .color(*colour),
-            );
+            ui.label(egui::RichText::new(format!("— {name} (peak {p:.1})")).color(*colour));
         }
     });
     Plot::new("law_profile")
@@ -534,7 +534,7 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         .allow_zoom(false)
         .include_y(-1.0)
         .include_y(1.0)
-        .x_axis_label("τ")
+        .x_axis_label("τ = time / segment duration")
         .show(ui, |plot_ui| {
             for ((name, ys, colour), p) in series.iter().zip(peaks) {
                 let p = p.max(f64::MIN_POSITIVE);
