@@ -164,12 +164,13 @@ const WIDE: OrbitCamera = OrbitCamera {
     distance_m: 2.2,
 };
 
-/// From above, to read the workspace slice.
-const TOP: OrbitCamera = OrbitCamera {
+/// Steeply from above and to the side, to read the workspace slice around the plate: from
+/// straight above the base would hide it.
+const SLICE: OrbitCamera = OrbitCamera {
     focus: Vec3::new(0.0, 0.0, -0.52),
-    yaw_rad: -core::f32::consts::FRAC_PI_2,
-    pitch_rad: 1.45,
-    distance_m: 2.2,
+    yaw_rad: -1.05,
+    pitch_rad: 0.65,
+    distance_m: 1.5,
 };
 
 /// No kinematics views.
@@ -279,12 +280,12 @@ fn adept_end_overview(s: &mut Settings) {
     scene(s, end, OVERVIEW, NO_VIEWS);
 }
 
-fn home_workspace_top(s: &mut Settings) {
+fn home_workspace_slice(s: &mut Settings) {
     let views = KinematicsViews {
         workspace: true,
         ..NO_VIEWS
     };
-    scene(s, HOME, TOP, views);
+    scene(s, HOME, SLICE, views);
 }
 
 fn home_workspace_plate(s: &mut Settings) {
@@ -493,7 +494,7 @@ pub const LESSONS: &[Lesson] = &[
                 setup: home_leg_1,
                 task: Some(LessonTask {
                     prompt: "Lower the plate until every arm is at 60° or more.",
-                    hint: "Drag the target's vertical handle down to about z = −0.65 m.",
+                    hint: "Drag the target's yellow knob down to about z = −650 mm (the arm angles are under Robot now, in the Target panel).",
                     success: "The lower the rod ends C_i, the further each arm swings down to keep its elbow on the sphere.",
                     check: check_arms_low,
                 }),
@@ -548,7 +549,7 @@ pub const LESSONS: &[Lesson] = &[
                 setup: home_wide,
                 task: Some(LessonTask {
                     prompt: "Show the assembly modes: how many plate poses close for these motor angles?",
-                    hint: "Turn on “Assembly modes” among the kinematics views; each ghost is one solution of eq. 1.",
+                    hint: "Tick “Show every assembly mode” in the kinematics panel; each ghost is one solution of eq. 1.",
                     success: "Every ghost has the same four motor angles; only how the robot was assembled tells which one it is in.",
                     check: check_assembly_modes_shown,
                 }),
@@ -557,9 +558,9 @@ pub const LESSONS: &[Lesson] = &[
                 text: "The robot stays in the assembly mode it reaches continuously from home. Inverse kinematics can return motor angles whose pose lies in another one: past α ≈ ±90°, the pose is the twin across the parallel singularity, and the robot would have to pass through the singularity to get there.",
                 setup: home_wide_ghosts,
                 task: Some(LessonTask {
-                    prompt: "Turn the target past 90° and read why it is refused.",
-                    hint: "Scroll on the target to turn the plate beyond 90°.",
-                    success: "Eq. 2 gives motor angles, but forward kinematics from home lands on another pose: this one is across the parallel singularity.",
+                    prompt: "Turn the target past 90°: the app refuses it.",
+                    hint: "Scroll on the target, or type α in the Target panel, beyond 90°.",
+                    success: "The message names a limit the pose breaks (rods collide). Even without it the robot could not get there: eq. 2 gives motor angles, but forward kinematics from home lands on another pose, across the parallel singularity.",
                     check: check_across_parallel_singularity,
                 }),
             },
@@ -574,11 +575,11 @@ pub const LESSONS: &[Lesson] = &[
                 task: None,
             },
             LessonStep {
-                text: "A serial singularity is where B_ii = 0: arm i and its rod are in line, the leg is at the edge of its reach and the two roots of eq. 2 meet. The serial margin |B_ii|/(L·M) is 1 when the rod pulls along the elbow's path and 0 when they are in line; at home it is 0.998.",
+                text: "A serial singularity is where B_ii = 0: arm i and its rod are in line, the leg is at the edge of its reach and the two roots of eq. 2 meet. The serial margin |B_ii|/(L·M) is 1 when the rod pulls along the elbow's path and 0 when they are in line; at home it is 1.00 (0.998).",
                 setup: home_jacobian_ellipsoids,
                 task: Some(LessonTask {
                     prompt: "Make leg 2's serial margin the smallest of the four, below 0.5.",
-                    hint: "Raise the plate to about z = −0.27 m, then move it 0.06 m towards motor 2 (x, y > 0).",
+                    hint: "Raise the plate to about z = −270 mm, then move it 60 mm towards motor 2 (x, y > 0).",
                     success: "Leg 2's arm and rod come into line: B_22 shrinks, so turning motor 2 pushes its rod less. The arm stops end the workspace before the margin reaches 0.",
                     check: check_leg_2_serial,
                 }),
@@ -605,20 +606,20 @@ pub const LESSONS: &[Lesson] = &[
         steps: &[
             LessonStep {
                 text: "The workspace is where the plate can be held. The map is a horizontal slice through the target, at its z and α: a cell counts when eq. 2 has a root inside the arm stops, both singularities are kept clear and no physical limit is broken. At z = −0.52 m and α = 0 it covers 0.30 m².",
-                setup: home_workspace_top,
+                setup: home_workspace_slice,
                 task: Some(LessonTask {
                     prompt: "Put the target where the map shows no workspace.",
-                    hint: "Drag the target about 0.4 m sideways, off the coloured area.",
+                    hint: "Drag the green sphere about 400 mm sideways, past the slice's outline (or type x = 400 mm).",
                     success: "This pose cannot be a target: it is out of reach, too near a singularity, or it breaks a limit.",
                     check: check_outside_workspace,
                 }),
             },
             LessonStep {
                 text: "Turning the plate shrinks the slice: at z = −0.52 m it covers 0.30 m² at α = 0, 0.26 m² at 45° and 0.22 m² at 70°. As the central bar turns, the joints D1 and D2 swing about its centre and carry the rod ends C_i with them.",
-                setup: home_workspace_top,
+                setup: home_workspace_slice,
                 task: Some(LessonTask {
                     prompt: "Turn the plate to 60° or more and watch the slice shrink.",
-                    hint: "Scroll on the target; the map follows α.",
+                    hint: "Scroll on the green sphere, or type α in the Target panel; the slice follows α.",
                     success: "At 60° the slice covers 0.23 m², against 0.30 m² at α = 0.",
                     check: check_slice_turned,
                 }),
@@ -1286,6 +1287,7 @@ mod tests {
             ("−1", fmt(row.x / k, 0)),
             ("0.57", fmt(twist.x, 2)),
             ("0.998", fmt(home.serial_margins()[1], 3)),
+            ("1.00", fmt(home.serial_margins()[1], 2)),
             ("1.67", fmt(cond(0.0), 2)),
             ("4.76", fmt(cond(60.0), 2)),
             ("14.5", fmt(cond(80.0), 1)),
@@ -1303,13 +1305,17 @@ mod tests {
             ("0.26", fmt(area(45.0), 2)),
             ("0.22", fmt(area(70.0), 2)),
             ("0.23", fmt(area(SLICE_TURN_DEG), 2)),
-            ("−0.65", fmt(z_60, 2)),
-            ("−0.27", fmt(witness_target(4, 1).position.z, 2)),
+            // Hints in mm, as the Target panel's fields, to the 10 mm (100 mm) they say.
+            ("−650", fmt(mm_to(z_60, 10.0), 0)),
+            ("−270", fmt(mm_to(witness_target(4, 1).position.z, 10.0), 0)),
             (
-                "0.06",
-                fmt(witness_target(4, 1).position.truncate().length(), 2),
+                "60",
+                fmt(
+                    mm_to(witness_target(4, 1).position.truncate().length(), 10.0),
+                    0,
+                ),
             ),
-            ("0.4", fmt(witness_target(5, 0).position.x, 1)),
+            ("400", fmt(mm_to(witness_target(5, 0).position.x, 100.0), 0)),
             ("0.1", fmt(OFF_CENTRE_M, 1)),
             ("30", fmt(TURN_DEG, 0)),
             ("60", fmt(LOW_ARM_DEG, 0)),
@@ -1354,6 +1360,11 @@ mod tests {
             }
         }
         out
+    }
+
+    /// Metres in millimetres, rounded to a multiple of `step_mm`.
+    fn mm_to(m: f64, step_mm: f64) -> f64 {
+        (m * 1e3 / step_mm).round() * step_mm
     }
 
     /// Every number in the texts is computed from the core (or is a check's threshold), except

@@ -65,25 +65,12 @@ pub fn add_floor(scene: &mut Scene) {
             color,
         );
     }
-    for (axis, _, color) in axes() {
-        let o = axis_origin();
-        scene.cylinder(o, o + AXIS_LEN_M * axis, 0.004, color);
-        scene.sphere(o + AXIS_LEN_M * axis, 0.007, color);
-    }
 }
 
 /// Half the floor grid's side and its spacing (m); every tenth line is brighter.
 pub const GRID_HALF_M: f32 = 0.5;
 pub const GRID_STEP_M: f32 = 0.05;
-/// Length of the axis triad's arrows (m).
-pub const AXIS_LEN_M: f32 = 0.12;
-
-/// The axis triad's origin: a corner of the floor, so the tool's shadow does not hide it.
-pub fn axis_origin() -> Vec3 {
-    Vec3::new(-GRID_HALF_M, -GRID_HALF_M, FLOOR_Z_M + 0.001)
-}
-
-/// The base frame's axes: direction, letter, colour.
+/// The base frame's axes: direction, letter, colour (drawn in the view's corner).
 pub fn axes() -> [(Vec3, &'static str, Color32); 3] {
     [
         (Vec3::X, "x", Color32::from_rgb(220, 60, 60)),

@@ -163,12 +163,14 @@ fn closing_a_lesson_gives_back_the_scene_before_it() {
     assert_eq!(after.target, before.target);
 }
 
-/// A lesson lives beside the kinematic view: choosing a dynamic mode closes it (and says so),
-/// and a link that names a lesson and a dynamic mode opens the lesson, in the kinematic mode.
+/// A lesson lives beside the kinematic view: choosing a dynamic mode closes it (giving back the
+/// scene from before it, and saying so), and a link that names a lesson and a dynamic mode
+/// opens the lesson, in the kinematic mode, with the step's camera.
 #[test]
 fn a_lesson_is_never_open_out_of_sight() {
     let mut h = support::harness(H4App::headless(Settings::default()));
     h.run_steps(2);
+    let before = h.state().settings().clone();
     h.get_by_label("Learn").click();
     h.run_steps(3);
     h.get_by_label_contains("step 1 of");
@@ -178,12 +180,24 @@ fn a_lesson_is_never_open_out_of_sight() {
     h.run_steps(3);
     assert_eq!(h.state().settings().mode, Mode::Adept);
     assert_eq!(h.state().settings().lesson, None);
+    assert_eq!(h.state().settings().camera, before.camera);
+    assert_eq!(h.state().settings().target, before.target);
     h.get_by_label_contains("Lesson closed");
 
-    let linked =
-        h4_sim::decode_link("#v=1&mode=adept&lesson=0.1", &Settings::default()).expect("a link");
-    let mut h = support::harness(H4App::headless(linked));
+    let linked = H4App::from_link(Settings::default(), Some("#v=1&mode=adept&lesson=0.1"));
+    let mut h = support::harness(linked);
     h.run_steps(3);
     assert_eq!(h.state().settings().mode, Mode::Kinematic);
+    assert_ne!(
+        h.state().settings().camera,
+        Settings::default().camera,
+        "the step's camera"
+    );
     h.get_by_label_contains("step 2 of");
+    // A link that names no lesson closes the open one.
+    let ctx = h.ctx.clone();
+    h.state_mut().open_link(&ctx, "#v=1&mode=adept");
+    h.run_steps(3);
+    assert_eq!(h.state().settings().lesson, None);
+    assert_eq!(h.state().settings().mode, Mode::Adept);
 }

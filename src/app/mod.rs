@@ -208,7 +208,7 @@ impl H4App {
         let Some(link) = link.map(str::trim).filter(|l| is_link(l)) else {
             return Self::headless(stored);
         };
-        match link::decode(link, &stored) {
+        match settings_from_link(link, &stored) {
             Ok(settings) => Self::headless(settings),
             Err(e) => {
                 let defaults = Settings {
@@ -228,7 +228,7 @@ impl H4App {
     /// its scenario, checked as at start-up, restarted; it is now what an open lesson gives
     /// back when it closes. A link that cannot be read changes nothing and says so.
     pub fn open_link(&mut self, ctx: &egui::Context, link: &str) {
-        match link::decode(link, &self.settings) {
+        match settings_from_link(link, &self.settings) {
             Ok(settings) => {
                 self.settings = usable(settings);
                 self.before_lesson = None;
@@ -844,11 +844,18 @@ impl H4App {
     /// Switches mode, starting the new run where the robot is; `send` moves it to the target.
     fn set_mode(&mut self, mode: Mode, send: bool) {
         if mode.is_dynamic() && self.settings.lesson.take().is_some() {
-            // A lesson lives beside the kinematic view; the mode chosen is where the class goes.
-            self.before_lesson = None;
+            // A lesson lives beside the kinematic view: it closes, giving back the scene from
+            // before it, and the mode chosen applies.
+            if let Some(scene) = self.before_lesson.take() {
+                scene.restore(&mut self.settings);
+            }
+            self.settings.mode = mode;
+            self.restart_from_settings();
+            self.notices.clear();
             self.notices.push(Notice::info(
                 "Lesson closed: lessons run in the kinematic mode. Learn opens them again.",
             ));
+            return;
         }
         let from = self.displayed().map(|d| d.1);
         self.settings.mode = mode;
@@ -882,6 +889,8 @@ impl H4App {
         if !was_open {
             self.before_lesson = Some(crate::lessons::SceneSettings::of(&self.settings));
         }
+        // What was said about the last step's scene no longer holds.
+        self.notices.clear();
         (step.setup)(&mut self.settings);
         self.restart_from_settings();
     }
@@ -990,6 +999,27 @@ pub(crate) fn sentence(text: &str) -> String {
 
 /// Settings as the app can use them: sanitized, and a lesson that no longer exists dropped, a
 /// stale step pulled back (stored settings and links alike).
+/// A link's settings over `base`. A lesson is open only if the link names one; a lesson it
+/// names first sets that step's scene (links do not hold the camera), then the link's own
+/// fields apply.
+fn settings_from_link(link: &str, base: &Settings) -> Result<Settings, link::LinkError> {
+    let base = Settings {
+        lesson: None,
+        ..base.clone()
+    };
+    let decoded = link::decode(link, &base)?;
+    let step = decoded
+        .lesson
+        .and_then(crate::lessons::clamp_progress)
+        .and_then(crate::lessons::lesson_step);
+    let Some((_, step)) = step else {
+        return Ok(decoded);
+    };
+    let mut scene = base;
+    (step.setup)(&mut scene);
+    link::decode(link, &scene)
+}
+
 fn usable(settings: Settings) -> Settings {
     let mut settings = settings.sanitized();
     settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);

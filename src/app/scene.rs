@@ -3,9 +3,42 @@
 
 use super::*;
 
+/// Room the axis gizmo takes in the view's bottom-left corner (points).
+const GIZMO_SIDE_PT: f32 = 76.0;
+
+/// The base frame's x, y, z as seen from the camera, in the view's bottom-left corner, where no
+/// camera pushes them out of sight: each arrow the screen image of a short step along its axis
+/// at the focus, so one pointing at the camera is short.
+fn axis_gizmo(painter: &egui::Painter, camera: &crate::view3d::OrbitCamera, rect: egui::Rect) {
+    const ARROW_PT: f32 = 28.0;
+    let origin = rect.left_bottom() + egui::vec2(0.5 * GIZMO_SIDE_PT, -0.5 * GIZMO_SIDE_PT);
+    let Some(at) = camera.project(rect, camera.focus) else {
+        return;
+    };
+    let steps = robot_scene::axes().map(|(axis, letter, colour)| {
+        let tip = camera.project(rect, camera.focus + 0.05 * axis);
+        (tip.map_or(egui::Vec2::ZERO, |t| t - at), letter, colour)
+    });
+    let longest = steps.iter().map(|(d, _, _)| d.length()).fold(0.0, f32::max);
+    if longest <= 0.0 || !longest.is_finite() {
+        return;
+    }
+    for (d, letter, colour) in steps {
+        let tip = origin + d * (ARROW_PT / longest);
+        painter.arrow(origin, tip - origin, egui::Stroke::new(2.0, colour));
+        let label = tip + d.normalized() * 9.0;
+        painter.text(
+            label,
+            egui::Align2::CENTER_CENTER,
+            letter,
+            egui::FontId::proportional(15.0),
+            colour,
+        );
+    }
+}
+
 impl H4App {
-    /// Leg numbers beside the motors, over the 3D view.
-    /// Words over the 3D view: leg numbers by the motors, the axis letters, the grid's spacing.
+    /// Words over the 3D view: leg numbers by the motors, the axes, the grid's spacing.
     pub(super) fn label_view(&self, ui: &egui::Ui, response: &ViewResponse) {
         let painter = ui.painter_at(response.rect);
         let camera = &self.settings.camera;
@@ -27,15 +60,7 @@ impl H4App {
                 text(at.as_vec3(), &format!("{}", i + 1), 18.0, white);
             }
         }
-        let o = robot_scene::axis_origin();
-        for (axis, letter, colour) in robot_scene::axes() {
-            text(
-                o + axis * (robot_scene::AXIS_LEN_M + 0.04),
-                letter,
-                16.0,
-                colour,
-            );
-        }
+        axis_gizmo(&painter, camera, response.rect);
         // In the view's corner, where no camera pushes it out of sight and the ghost's caption
         // (bottom left) does not cover it.
         let grid = format!("grid {:.0} mm", f64::from(robot_scene::GRID_STEP_M) * 1e3);
@@ -56,7 +81,7 @@ impl H4App {
                 format!("Yellow ghost: desired. Robot: error ×{k}")
             };
             painter.text(
-                response.rect.left_bottom() + egui::vec2(8.0, -8.0),
+                response.rect.left_bottom() + egui::vec2(GIZMO_SIDE_PT + 8.0, -8.0),
                 egui::Align2::LEFT_BOTTOM,
                 words,
                 egui::FontId::proportional(14.0),
@@ -177,16 +202,20 @@ impl H4App {
         if views.ellipsoids {
             if let Ok(t) = configuration.transmission() {
                 let tool = configuration.pose.position - glam::DVec3::new(0.0, 0.0, 0.085);
-                let blue = egui::Color32::from_rgb(90, 160, 255);
-                let orange = egui::Color32::from_rgb(255, 150, 60);
                 robot_scene::add_ellipsoid(
                     scene,
                     tool,
                     &t.velocity,
                     VELOCITY_ELLIPSOID_SCALE,
-                    blue,
+                    ui::VELOCITY_ELLIPSOID,
                 );
-                robot_scene::add_ellipsoid(scene, tool, &t.force, FORCE_ELLIPSOID_SCALE, orange);
+                robot_scene::add_ellipsoid(
+                    scene,
+                    tool,
+                    &t.force,
+                    FORCE_ELLIPSOID_SCALE,
+                    ui::FORCE_ELLIPSOID,
+                );
             }
         }
         if views.workspace {

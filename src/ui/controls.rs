@@ -231,7 +231,7 @@ pub fn playback_ui(
     }
     let corners = ui.add(
         egui::Slider::new(&mut s.corner_overlap, CORNER_OVERLAP_RANGE)
-            .text("rounded corners")
+            .text("rounded corners (share of move)")
             .fixed_decimals(2),
     );
     let corners = explained(ui, corners, Control::CornerRounding, h);

@@ -252,14 +252,24 @@ fn heat_map_ui(
     }
     axes_labels(&painter, grid, &spec);
     if let Some((lo, hi)) = range {
-        let (lo, hi) = (scale_end(lo), scale_end(hi));
         ui.label(
             egui::RichText::new(format!(
-                "colour, {title}: {lo} (dark) to {hi} (light), log scale; unstable cells left out"
+                "colour, {title}: {} (dark) to {} (light), log scale{}; unstable cells left out",
+                scale_end(lo),
+                scale_end(hi),
+                narrow_spread(lo, hi).unwrap_or_default()
             ))
             .small(),
         );
     }
+}
+
+/// A colour scale stretched over a narrow range makes small differences look large: say how
+/// small (under 10 % from end to end).
+fn narrow_spread(lo: f64, hi: f64) -> Option<String> {
+    let spread = (hi - lo) / lo.abs();
+    (spread.is_finite() && spread < 0.1)
+        .then(|| format!(" (ends only {:.1} % apart)", 100.0 * spread))
 }
 
 /// The cell's hover text and click (which loads its gains); named for screen readers.
@@ -335,6 +345,8 @@ fn mark(
         grid.min.x + grid.width() * px as f32,
         grid.max.y - grid.height() * py as f32,
     );
+    // A dark halo under the ring keeps it apart from a cell of its own colour.
+    painter.circle_stroke(at, 6.0, Stroke::new(4.5, Color32::from_black_alpha(200)));
     painter.circle_stroke(at, 6.0, Stroke::new(2.0, colour));
     // Beside the ring on the side with room, so an edge cell's label is not cut off.
     let (offset, align) = if at.x < grid.center().x {
@@ -441,6 +453,19 @@ mod tests {
             [293.66, 14.0, 4.229, 0.153, 0.00153, f64::NAN].map(scale_end),
             ["294", "14.0", "4.23", "0.153", "0.00153", "—"]
         );
+    }
+
+    /// The peak torque of a well-damped map spans 4.97–5.00 N·m: the caption says so; a wide
+    /// range, an empty one at zero or a non-finite end adds nothing.
+    #[test]
+    fn a_narrow_colour_scale_says_how_narrow() {
+        assert_eq!(
+            narrow_spread(4.97, 5.0).as_deref(),
+            Some(" (ends only 0.6 % apart)")
+        );
+        assert_eq!(narrow_spread(0.15, 4.23), None);
+        assert_eq!(narrow_spread(0.0, 0.0), None);
+        assert_eq!(narrow_spread(1.0, f64::INFINITY), None);
     }
 
     #[test]

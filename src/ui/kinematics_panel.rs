@@ -139,14 +139,14 @@ fn singularities_ui(ui: &mut egui::Ui, cfg: &Configuration) {
     for (leg, margin) in m.serial_margin.iter().enumerate() {
         ui.add(
             egui::ProgressBar::new(margin.clamp(0.0, 1.0) as f32)
-                .fill(margin_colour(*margin))
+                .fill(super::bar_fill(*margin))
                 .text(format!("leg {}: {:.2}", leg + 1, margin)),
         );
     }
     let parallel = m.parallel_margin();
     ui.add(
         egui::ProgressBar::new(parallel.clamp(0.0, 1.0) as f32)
-            .fill(margin_colour(parallel))
+            .fill(super::bar_fill(parallel))
             .text(format!("parallel: 1/cond(A) = {:.2}", parallel)),
     )
     .on_hover_text("cond(A) with the rotation column divided by d, so it has no unit: 1.67 at home, ∞ where det A = 0");
@@ -154,7 +154,7 @@ fn singularities_ui(ui: &mut egui::Ui, cfg: &Configuration) {
         warn(ui, &format!("Leg {} is near a serial singularity: its rod is almost in line with the arm's motion. The plate is at the edge of the workspace; that motor barely moves the plate.", leg + 1));
     }
     if parallel < NEAR {
-        warn(ui, "Near the parallel singularity (det A near 0, around α = ±90°): the plate could move with the motors locked, and the torques to hold it grow without bound.");
+        warn(ui, "Near the parallel singularity (det A near 0; with every leg elbow out it lies at α ≈ ±90°): the plate could move with the motors locked, and the torques to hold it grow without bound.");
     }
     if m.near_plate_roll {
         ui.label(RichText::new("On y = 0 with α = 0 a real plate could also roll about the D1–D2 line: a constraint singularity of the full plate that this model (translating lateral bars) cannot show.").small().weak());
@@ -259,10 +259,11 @@ fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {
     };
     ui.label(
         RichText::new(format!(
-            "Velocity semi-axes: {} m/s per rad/s",
+            "Velocity (blue) semi-axes: {} m/s per rad/s",
             axes(t.velocity)
         ))
-        .small(),
+        .small()
+        .color(super::VELOCITY_ELLIPSOID),
     );
     ui.label(
         RichText::new(format!(
@@ -271,7 +272,14 @@ fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {
         ))
         .small(),
     );
-    ui.label(RichText::new(format!("Force semi-axes: {} N per N·m", axes(t.force))).small());
+    ui.label(
+        RichText::new(format!(
+            "Force (orange) semi-axes: {} N per N·m",
+            axes(t.force)
+        ))
+        .small()
+        .color(super::FORCE_ELLIPSOID),
+    );
 }
 
 fn workspace_ui(

@@ -124,9 +124,6 @@ pub fn metrics_ui(
     if let MetricsScope::Halted { t_s, why } = scope {
         ui.colored_label(RED, format!("Run halted at t = {t_s:.3} s: {why}"));
     }
-    if let Some(warning) = metrics.last.as_ref().and_then(saturation_warning) {
-        ui.colored_label(RED, warning);
-    }
     if let Some(last) = &metrics.last {
         let title = format!("Last complete cycle (#{})", metrics.completed);
         if compact {
@@ -135,6 +132,10 @@ pub fn metrics_ui(
             ui.label(title);
         }
         metrics_grid(ui, "metrics_last", last, max_torque_nm, compact);
+        // Below the rows, so they stay in sight in a short cell; the red row points here.
+        if let Some(warning) = saturation_warning(last) {
+            ui.colored_label(RED, warning);
+        }
     }
     let done = metrics.current.simulated_s;
     let title = match scope {

@@ -31,5 +31,17 @@ pub use runs::{overlay_colour, runs_ui};
 pub use target_panel::{target_ui, TargetView};
 pub use timeline::{timeline_ui, TimelineRects, TimelineView};
 
+/// A margin bar's fill: the 3D view's margin colour darkened, so the bar's white words stay
+/// readable on its amber.
+fn bar_fill(margin: f64) -> egui::Color32 {
+    let c = crate::robot_scene::margin_colour(margin);
+    let dim = |v: u8| (f32::from(v) * 0.62) as u8;
+    egui::Color32::from_rgb(dim(c.r()), dim(c.g()), dim(c.b()))
+}
+
+/// The velocity and force ellipsoids at the tool, in the 3D view and their captions.
+pub const VELOCITY_ELLIPSOID: egui::Color32 = egui::Color32::from_rgb(90, 160, 255);
+pub const FORCE_ELLIPSOID: egui::Color32 = egui::Color32::from_rgb(255, 150, 60);
+
 /// What is wrong or over a limit: errors, a halted run, a figure beyond the robot's limits.
 const WARNING_RED: egui::Color32 = egui::Color32::from_rgb(240, 90, 90);

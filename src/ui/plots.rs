@@ -339,7 +339,7 @@ fn path_chart_ui(
             .on_hover_text(Control::PathErrorScale.tooltip());
         if scale != requested {
             ui.label(
-                egui::RichText::new(format!("drawn ×{scale}"))
+                egui::RichText::new(format!("too large: drawn ×{scale}"))
                     .small()
                     .color(ACTUAL_PATH),
             )
@@ -535,6 +535,7 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
         .include_y(-1.0)
         .include_y(1.0)
         .x_axis_label("τ = time / segment duration")
+        .y_axis_label("÷ its peak")
         .show(ui, |plot_ui| {
             for ((name, ys, colour), p) in series.iter().zip(peaks) {
                 let p = p.max(f64::MIN_POSITIVE);

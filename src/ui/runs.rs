@@ -137,7 +137,9 @@ fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>)
                 ui.monospace(format!("{:.2}", s.payload_kg));
                 for (k, value) in f.iter().enumerate() {
                     let text = egui::RichText::new(format!("{value:.2}")).monospace();
-                    let text = if *value <= best[k] && count > 1 {
+                    // Ties as shown: 4.7312 and 4.7305 both read 4.73, and both are best.
+                    let as_shown = |v: f64| (v * 100.0).round();
+                    let text = if as_shown(*value) <= as_shown(best[k]) && count > 1 {
                         text.color(GREEN)
                     } else {
                         text

@@ -160,7 +160,7 @@ fn robot_now_ui(ui: &mut egui::Ui, view: &TargetView<'_>) {
         let serial = m.min_serial_margin();
         let parallel = m.parallel_margin();
         let closeness = serial.min(parallel);
-        let color = crate::robot_scene::margin_colour(closeness);
+        let color = super::bar_fill(closeness);
         ui.label(format!(
             "Serial margin {}   cond(A) {}",
             fmt(serial, 2),
