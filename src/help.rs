@@ -300,7 +300,7 @@ impl Control {
             Self::Payload => "Mass carried by the tool (kg), 0 to 2. It adds to the central bar's mass in eq. 4, and the dynamic controller knows it exactly.",
             Self::Runs => "This session's runs side by side: each setting tried with the metrics of its last complete cycle, to pin, load back or export.",
             Self::MotionLaw => "The shape s(τ) of every segment of the cycle: quintic (the paper's), cycloidal, or trapezoidal velocity (a third accelerating). It sets the peak speed and acceleration, hence the torque.",
-            Self::CornerRounding => "Share of a move (0 to 0.2) by which the traverse overlaps the lift and the descent: a continuous path with rounded corners. 0 is the paper's sharp path.",
+            Self::CornerRounding => "Share of a move (0 to 20 %) by which the traverse overlaps the lift and the descent: a continuous path with rounded corners. 0 is the paper's sharp path.",
             Self::Saturation => "Clip every motor torque at the motor's maximum, 14 N·m, after eq. 6. The paper's runs were not clipped.",
             Self::ComputationDelay => "The drivers get each command ω_com one sample ΔT late, as if computing it took a whole sample. The paper's controller was on time.",
             Self::ModelKnowsPayload => "Off: the dynamic controller's model of eq. 10 assumes no payload while the plate carries one. The paper's model knew it exactly.",

@@ -231,8 +231,13 @@ pub fn playback_ui(
     }
     let corners = ui.add(
         egui::Slider::new(&mut s.corner_overlap, CORNER_OVERLAP_RANGE)
-            .text("rounded corners (share of move)")
-            .fixed_decimals(2),
+            .text("rounded corners")
+            // A share of the move, shown as a percentage of it.
+            .custom_formatter(|share, _| format!("{:.0} %", share * 100.0))
+            .custom_parser(|typed| {
+                let number = typed.trim().trim_end_matches('%').trim();
+                number.parse::<f64>().ok().map(|percent| percent / 100.0)
+            }),
     );
     let corners = explained(ui, corners, Control::CornerRounding, h);
     if corners.drag_stopped() || (corners.changed() && !corners.dragged()) {
