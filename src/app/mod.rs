@@ -889,8 +889,9 @@ impl H4App {
         if !was_open {
             self.before_lesson = Some(crate::lessons::SceneSettings::of(&self.settings));
         }
-        // What was said about the last step's scene no longer holds.
+        // What was said about the last step's scene no longer holds, nor the ghost picked.
         self.notices.clear();
+        self.assembly = None;
         (step.setup)(&mut self.settings);
         self.restart_from_settings();
     }

@@ -102,8 +102,11 @@ fn first_of(lesson: usize) -> Option<LessonProgress> {
 fn lesson_picker(ui: &mut egui::Ui, progress: LessonProgress, out: &mut Vec<Command>) {
     let current = LESSONS.get(progress.lesson).map_or("", |l| l.title);
     let selected = format!("Lesson {}: {current}", progress.lesson + 1);
+    // Of one width for every title, so the panel and its buttons stay put between lessons.
     egui::ComboBox::from_id_salt("lesson_picker")
         .selected_text(&selected)
+        .width(200.0)
+        .truncate()
         .show_ui(ui, |ui| {
             for (i, lesson) in LESSONS.iter().enumerate() {
                 let text = format!("{}. {}", i + 1, lesson.title);
