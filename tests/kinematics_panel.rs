@@ -79,6 +79,35 @@ fn the_workspace_map_fills_and_reports() {
     h.get_by_label_contains("the plate can turn from α = -74");
 }
 
+/// A click on the workspace map puts the target there: at the map's centre, x = y = 0, from a
+/// target 100 mm off centre (its z and α stay).
+#[test]
+fn a_click_on_the_workspace_map_moves_the_target() {
+    let mut settings = kinematic();
+    settings.views.workspace = true;
+    settings.target.position.x = 0.1;
+    let mut h = support::harness(H4App::headless(settings));
+    let mut frames = 0;
+    while h
+        .query_by_label_contains("% of this ±0.5 m square is reachable")
+        .is_none()
+    {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 400, "the map never finished");
+    }
+    h.get_by_label("Workspace map: click to move the target")
+        .click();
+    h.run_steps(3);
+    let target = h.state().settings().target;
+    assert!(
+        target.position.truncate().length() < 5e-3,
+        "{:?}",
+        target.position
+    );
+    assert_eq!(target.position.z, Settings::default().target.position.z);
+}
+
 /// At home the motor angles close on four plate poses; picking the second draws it solid.
 #[test]
 fn the_assembly_mode_picker_lists_four_poses_at_home_and_picks_one() {

@@ -84,7 +84,9 @@ pub fn kinematics_ui(
         transmission_ui(ui, cfg, &mut settings.views.ellipsoids);
         ui.separator();
     }
-    rects.workspace_toggle = Some(workspace_ui(ui, view, &mut settings.views.workspace, map));
+    let shown = &mut settings.views.workspace;
+    let target = &mut settings.target;
+    rects.workspace_toggle = Some(workspace_ui(ui, view, (shown, target), map, out));
     rects
 }
 
@@ -285,8 +287,9 @@ fn transmission_ui(ui: &mut egui::Ui, cfg: &Configuration, show: &mut bool) {
 fn workspace_ui(
     ui: &mut egui::Ui,
     view: &KinematicsView<'_>,
-    show: &mut bool,
+    (show, target): (&mut bool, &mut PlatePose),
     map: &mut MapTexture,
+    out: &mut Vec<Command>,
 ) -> egui::Rect {
     let toggle = ui
         .checkbox(show, "Show the workspace slice through the target")
@@ -294,26 +297,43 @@ fn workspace_ui(
         .rect;
     if *show {
         if let Some(slice) = view.workspace.slice() {
-            workspace_map_ui(ui, view, slice, map);
+            let picked = workspace_map_ui(ui, view, slice, map);
+            move_target_on_map(&picked, slice, target, out);
         }
     }
     toggle
 }
 
+/// Room beside and below the map for its axes' numbers (points).
+const MAP_AXIS_PT: f32 = 40.0;
+
+/// The map with its axes, the target on it and its caption; returns the map's response (a
+/// click or drag on it moves the target, [`move_target_on_map`]).
 fn workspace_map_ui(
     ui: &mut egui::Ui,
     view: &KinematicsView<'_>,
     slice: &h4_core::WorkspaceSlice,
     map: &mut MapTexture,
-) {
-    let size = ui.available_width().min(240.0);
+) -> egui::Response {
+    let size = (ui.available_width() - MAP_AXIS_PT).clamp(80.0, 240.0);
     let texture = map_texture(ui.ctx(), view.workspace.revision, slice, map);
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::hover());
+    let (rect, picked) =
+        ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::click_and_drag());
+    let picked =
+        picked.on_hover_text("Click or drag on the map to put the target there (its z and α stay)");
+    picked.widget_info(|| {
+        egui::WidgetInfo::labeled(
+            egui::Role::Image,
+            true,
+            "Workspace map: click to move the target",
+        )
+    });
     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 1.0), egui::pos2(1.0, 0.0));
     ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
     // The target on the map (x right, y up).
     let (u0, u1) = slice.u_range_m;
     let (v0, v1) = slice.v_range_m;
+    map_axes(ui, rect, slice);
     let t = view.target.position;
     let at = egui::pos2(
         rect.left() + ((t.x - u0) / (u1 - u0)) as f32 * rect.width(),
@@ -350,6 +370,75 @@ fn workspace_map_ui(
         }
         None => {}
     }
+    picked
+}
+
+/// A click or drag on a horizontal slice's map moves the target's x and y there.
+fn move_target_on_map(
+    picked: &egui::Response,
+    slice: &h4_core::WorkspaceSlice,
+    target: &mut PlatePose,
+    out: &mut Vec<Command>,
+) {
+    let (h4_core::SlicePlane::Horizontal { .. }, true) =
+        (slice.plane, picked.clicked() || picked.dragged())
+    else {
+        return;
+    };
+    let Some(at) = picked.interact_pointer_pos() else {
+        return;
+    };
+    let rect = picked.rect;
+    let share = |p: f32, lo: f32, span: f32| f64::from(((p - lo) / span).clamp(0.0, 1.0));
+    let (u0, u1) = slice.u_range_m;
+    let (v0, v1) = slice.v_range_m;
+    target.position.x = u0 + share(at.x, rect.left(), rect.width()) * (u1 - u0);
+    target.position.y = v0 + share(rect.bottom() - at.y, 0.0, rect.height()) * (v1 - v0);
+    out.push(Command::TargetChanged {
+        settled: !picked.dragged(),
+    });
+}
+
+/// The map's x and y (mm) at its ends, below and beside it.
+fn map_axes(ui: &mut egui::Ui, rect: egui::Rect, slice: &h4_core::WorkspaceSlice) {
+    let font = egui::FontId::proportional(11.0);
+    let colour = ui.visuals().weak_text_color();
+    let mm = |m: f64| format!("{:.0}", m * 1e3);
+    let (u0, u1) = slice.u_range_m;
+    let (v0, v1) = slice.v_range_m;
+    let v_name = match slice.plane {
+        h4_core::SlicePlane::Horizontal { .. } => "y",
+        h4_core::SlicePlane::Vertical { .. } => "z",
+    };
+    let beside = rect.right() + 4.0;
+    for (at, align, text) in [
+        (rect.left_bottom(), egui::Align2::LEFT_TOP, mm(u0)),
+        (rect.right_bottom(), egui::Align2::RIGHT_TOP, mm(u1)),
+        (
+            rect.center_bottom(),
+            egui::Align2::CENTER_TOP,
+            "x (mm)".to_owned(),
+        ),
+        (
+            egui::pos2(beside, rect.top()),
+            egui::Align2::LEFT_TOP,
+            mm(v1),
+        ),
+        (
+            egui::pos2(beside, rect.bottom()),
+            egui::Align2::LEFT_BOTTOM,
+            mm(v0),
+        ),
+        (
+            egui::pos2(beside, rect.center().y),
+            egui::Align2::LEFT_CENTER,
+            format!("{v_name} (mm)"),
+        ),
+    ] {
+        ui.painter().text(at, align, text, font.clone(), colour);
+    }
+    // The numbers below the map take a line of the layout.
+    ui.add_space(font.size + 2.0);
 }
 
 fn slice_z_mm(slice: &h4_core::WorkspaceSlice) -> f64 {
