@@ -135,6 +135,20 @@ impl H4App {
     /// egui's zoom: the user's text size, larger while presenting. (In the browser the page's
     /// own zoom, Ctrl + and Ctrl −, comes on top through the device pixel ratio.)
     fn apply_zoom(&self, ctx: &egui::Context) {
+        // egui's small text is 9 pt: too small for captions read off a projector.
+        if ctx
+            .global_style()
+            .text_styles
+            .get(&egui::TextStyle::Small)
+            .map(|f| f.size)
+            != Some(SMALL_PT)
+        {
+            ctx.all_styles_mut(|style| {
+                style
+                    .text_styles
+                    .insert(egui::TextStyle::Small, egui::FontId::proportional(SMALL_PT));
+            });
+        }
         let presenting = if self.settings.presentation {
             PRESENTATION_ZOOM
         } else {
@@ -549,6 +563,9 @@ impl H4App {
             .inner
     }
 }
+
+/// Size of egui's small text (captions, tick labels, footnotes), in points; egui's own is 9.
+const SMALL_PT: f32 = 10.0;
 
 /// Extra zoom while presenting, on top of the user's text size.
 const PRESENTATION_ZOOM: f32 = 1.3;
