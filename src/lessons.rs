@@ -609,7 +609,7 @@ pub const LESSONS: &[Lesson] = &[
                 setup: home_workspace_slice,
                 task: Some(LessonTask {
                     prompt: "Put the target where the map shows no workspace.",
-                    hint: "Drag the green sphere about 400 mm sideways, past the slice's outline (or type x = 400 mm).",
+                    hint: "Drag the green sphere about 400 mm sideways, past the slice's outline, or click the map's grey area.",
                     success: "This pose cannot be a target: it is out of reach, too near a singularity, or it breaks a limit.",
                     check: check_outside_workspace,
                 }),
