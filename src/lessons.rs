@@ -494,7 +494,7 @@ pub const LESSONS: &[Lesson] = &[
                 setup: home_leg_1,
                 task: Some(LessonTask {
                     prompt: "Lower the plate until every arm is at 60° or more.",
-                    hint: "Drag the target's yellow knob down to about z = −650 mm (the arm angles are under Robot now, in the Target panel).",
+                    hint: "Drag the target's yellow knob down to about z = −650 mm (the arm angles are under “Robot now”, in the Target panel).",
                     success: "The lower the rod ends C_i, the further each arm swings down to keep its elbow on the sphere.",
                     check: check_arms_low,
                 }),
@@ -560,7 +560,7 @@ pub const LESSONS: &[Lesson] = &[
                 task: Some(LessonTask {
                     prompt: "Turn the target past 90°: the app refuses it.",
                     hint: "Scroll on the target, or type α in the Target panel, beyond 90°.",
-                    success: "The message names a limit the pose breaks (rods collide). Even without it the robot could not get there: eq. 2 gives motor angles, but forward kinematics from home lands on another pose, across the parallel singularity.",
+                    success: "The message names a limit it breaks (a rod collision). Even without it the robot could not get there: eq. 2 gives motor angles, but forward kinematics from home lands elsewhere, across the parallel singularity.",
                     check: check_across_parallel_singularity,
                 }),
             },
@@ -575,7 +575,7 @@ pub const LESSONS: &[Lesson] = &[
                 task: None,
             },
             LessonStep {
-                text: "A serial singularity is where B_ii = 0: arm i and its rod are in line, the leg is at the edge of its reach and the two roots of eq. 2 meet. The serial margin |B_ii|/(L·M) is 1 when the rod pulls along the elbow's path and 0 when they are in line; at home it is 1.00 (0.998).",
+                text: "A serial singularity is where B_ii = 0: arm i and its rod are in line, the leg is at the edge of its reach and the two roots of eq. 2 meet. The serial margin |B_ii|/(L·M) is 1 when the rod pulls along the elbow's path and 0 when they are in line; at home 0.998 (bars: 1.00).",
                 setup: home_jacobian_ellipsoids,
                 task: Some(LessonTask {
                     prompt: "Make leg 2's serial margin the smallest of the four, below 0.5.",

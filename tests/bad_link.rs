@@ -88,7 +88,7 @@ fn a_link_during_a_lesson_is_kept_when_it_closes() {
     h.get_by_label("Close").click();
     h.run_steps(3);
     assert_eq!(h.state().settings().lesson, None);
-    // Not the Adept cycle from before the lesson: the link's scene.
-    assert_eq!(h.state().settings().mode, h4_sim::Mode::Kinematic);
+    // Not the Adept cycle from before the lesson: the link's own scene, its mode with it.
+    assert_eq!(h.state().settings().mode, h4_sim::Mode::FollowTarget);
     assert_eq!(h.state().settings().cycle_time_s, 0.6);
 }

@@ -79,8 +79,8 @@ fn the_workspace_map_fills_and_reports() {
     h.get_by_label_contains("the plate can turn from α = -74");
 }
 
-/// A click on the workspace map puts the target there: at the map's centre, x = y = 0, from a
-/// target 100 mm off centre (its z and α stay).
+/// A click on the workspace map puts the target there: a quarter of the map right of and above
+/// its centre is x = y = +250 mm (x right, y up), from a target 100 mm off centre; z and α stay.
 #[test]
 fn a_click_on_the_workspace_map_moves_the_target() {
     let mut settings = kinematic();
@@ -96,12 +96,24 @@ fn a_click_on_the_workspace_map_moves_the_target() {
         frames += 1;
         assert!(frames < 400, "the map never finished");
     }
-    h.get_by_label("Workspace map: click to move the target")
-        .click();
+    let map = h
+        .get_by_label("Workspace map: click to move the target")
+        .rect();
+    let at = map.center() + 0.25 * egui::vec2(map.width(), -map.height());
+    h.hover_at(at);
+    for pressed in [true, false] {
+        h.event(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::default(),
+        });
+    }
     h.run_steps(3);
     let target = h.state().settings().target;
+    let wanted = glam::DVec2::new(0.25, 0.25);
     assert!(
-        target.position.truncate().length() < 5e-3,
+        (target.position.truncate() - wanted).length() < 5e-3,
         "{:?}",
         target.position
     );
@@ -197,7 +209,11 @@ fn closing_a_lesson_gives_back_the_scene_before_it() {
 /// opens the lesson, in the kinematic mode, with the step's camera.
 #[test]
 fn a_lesson_is_never_open_out_of_sight() {
-    let mut h = support::harness(H4App::headless(Settings::default()));
+    // A scene unlike the first step's (the default camera and target are that step's).
+    let mut start = Settings::default();
+    start.camera.distance_m = 2.4;
+    start.target.position.x = 0.05;
+    let mut h = support::harness(H4App::headless(start));
     h.run_steps(2);
     let before = h.state().settings().clone();
     h.get_by_label("Learn").click();
@@ -229,4 +245,14 @@ fn a_lesson_is_never_open_out_of_sight() {
     h.run_steps(3);
     assert_eq!(h.state().settings().lesson, None);
     assert_eq!(h.state().settings().mode, Mode::Adept);
+
+    // A paper preset's key (it runs the Adept cycle) during a lesson closes the lesson too.
+    h.get_by_label("Learn").click();
+    h.run_steps(3);
+    h.get_by_label_contains("step 1 of");
+    h.key_press(egui::Key::Num1);
+    h.run_steps(3);
+    assert!(h.state().settings().mode.is_dynamic());
+    assert_eq!(h.state().settings().lesson, None);
+    h.get_by_label_contains("Lesson closed");
 }

@@ -209,7 +209,11 @@ impl H4App {
             return Self::headless(stored);
         };
         match settings_from_link(link, &stored) {
-            Ok(settings) => Self::headless(settings),
+            Ok((settings, after_lesson)) => {
+                let mut app = Self::headless(settings);
+                app.before_lesson = after_lesson.filter(|_| app.settings.lesson.is_some());
+                app
+            }
             Err(e) => {
                 let defaults = Settings {
                     camera: stored.camera,
@@ -229,9 +233,9 @@ impl H4App {
     /// back when it closes. A link that cannot be read changes nothing and says so.
     pub fn open_link(&mut self, ctx: &egui::Context, link: &str) {
         match settings_from_link(link, &self.settings) {
-            Ok(settings) => {
+            Ok((settings, after_lesson)) => {
                 self.settings = usable(settings);
-                self.before_lesson = None;
+                self.before_lesson = after_lesson.filter(|_| self.settings.lesson.is_some());
                 self.restart_from_settings();
                 self.tell(ctx, "Link opened: its scenario is loaded.");
             }
@@ -851,10 +855,7 @@ impl H4App {
             }
             self.settings.mode = mode;
             self.restart_from_settings();
-            self.notices.clear();
-            self.notices.push(Notice::info(
-                "Lesson closed: lessons run in the kinematic mode. Learn opens them again.",
-            ));
+            self.said_lesson_closed();
             return;
         }
         let from = self.displayed().map(|d| d.1);
@@ -874,6 +875,28 @@ impl H4App {
         }
     }
 
+    /// Drops the notices about a scene (a working-mode switch explained, a confirmation), not
+    /// errors or notices carrying something to copy by hand.
+    fn drop_scene_notices(&mut self) {
+        self.notices.retain(|n| n.is_error || n.detail.is_some());
+    }
+
+    fn said_lesson_closed(&mut self) {
+        self.drop_scene_notices();
+        self.notices.push(Notice::info(
+            "Lesson closed: lessons run in the kinematic mode. Learn opens them again.",
+        ));
+    }
+
+    /// A lesson shows beside the kinematic view only: a scenario loaded in a dynamic mode (a
+    /// preset, a run or a gain map cell) closes it, keeping what was loaded.
+    fn close_lesson_out_of_sight(&mut self) {
+        if self.settings.mode.is_dynamic() && self.settings.lesson.take().is_some() {
+            self.before_lesson = None;
+            self.said_lesson_closed();
+        }
+    }
+
     /// Opens a lesson's step (setting its scene), or closes the lesson (giving back the scene
     /// from before it opened).
     fn open_lesson(&mut self, progress: Option<crate::settings::LessonProgress>) {
@@ -886,12 +909,13 @@ impl H4App {
             }
             return;
         };
-        if !was_open {
+        if was_open {
+            // What was said about the last step's scene no longer holds, nor the ghost picked.
+            self.drop_scene_notices();
+            self.assembly = None;
+        } else {
             self.before_lesson = Some(crate::lessons::SceneSettings::of(&self.settings));
         }
-        // What was said about the last step's scene no longer holds, nor the ghost picked.
-        self.notices.clear();
-        self.assembly = None;
         (step.setup)(&mut self.settings);
         self.restart_from_settings();
     }
@@ -998,12 +1022,14 @@ pub(crate) fn sentence(text: &str) -> String {
     })
 }
 
-/// Settings as the app can use them: sanitized, and a lesson that no longer exists dropped, a
-/// stale step pulled back (stored settings and links alike).
-/// A link's settings over `base`. A lesson is open only if the link names one; a lesson it
-/// names first sets that step's scene (links do not hold the camera), then the link's own
-/// fields apply.
-fn settings_from_link(link: &str, base: &Settings) -> Result<Settings, link::LinkError> {
+/// A link's settings over `base`, and the scene its lesson gives back when it closes. A
+/// lesson is open only if the link names one; a lesson it names first sets that step's scene
+/// (links do not hold the camera), then the link's own fields apply; closing it gives back
+/// the link's own scene (its mode, which the open lesson overrides, for one).
+fn settings_from_link(
+    link: &str,
+    base: &Settings,
+) -> Result<(Settings, Option<crate::lessons::SceneSettings>), link::LinkError> {
     let base = Settings {
         lesson: None,
         ..base.clone()
@@ -1014,13 +1040,16 @@ fn settings_from_link(link: &str, base: &Settings) -> Result<Settings, link::Lin
         .and_then(crate::lessons::clamp_progress)
         .and_then(crate::lessons::lesson_step);
     let Some((_, step)) = step else {
-        return Ok(decoded);
+        return Ok((decoded, None));
     };
+    let own_scene = crate::lessons::SceneSettings::of(&decoded);
     let mut scene = base;
     (step.setup)(&mut scene);
-    link::decode(link, &scene)
+    Ok((link::decode(link, &scene)?, Some(own_scene)))
 }
 
+/// Settings as the app can use them: sanitized, and a lesson that no longer exists dropped, a
+/// stale step pulled back (stored settings and links alike).
 fn usable(settings: Settings) -> Settings {
     let mut settings = settings.sanitized();
     settings.lesson = settings.lesson.and_then(crate::lessons::clamp_progress);

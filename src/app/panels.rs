@@ -70,6 +70,7 @@ impl H4App {
         for command in out {
             self.apply(command, ui.ctx());
         }
+        self.close_lesson_out_of_sight();
         self.report(ui.ctx(), widgets);
         self.frame_clock.stop();
     }

@@ -10,7 +10,8 @@ const GIZMO_SIDE_PT: f32 = 76.0;
 /// camera pushes them out of sight: each arrow the screen image of a short step along its axis
 /// at the focus, so one pointing at the camera is short.
 fn axis_gizmo(painter: &egui::Painter, camera: &crate::view3d::OrbitCamera, rect: egui::Rect) {
-    const ARROW_PT: f32 = 28.0;
+    // An arrow and its letter (9 pt beyond, 15 pt type) stay inside the corner's square.
+    const ARROW_PT: f32 = 21.0;
     let origin = rect.left_bottom() + egui::vec2(0.5 * GIZMO_SIDE_PT, -0.5 * GIZMO_SIDE_PT);
     let Some(at) = camera.project(rect, camera.focus) else {
         return;

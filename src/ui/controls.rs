@@ -154,6 +154,12 @@ fn shortest_cycle_ui(ui: &mut egui::Ui, view: &ControlsView, out: &mut Vec<Comma
     }
 }
 
+/// A share typed as a percentage ("12", "12 %", "12%") as a fraction (0.12).
+fn share_from_percent(typed: &str) -> Option<f64> {
+    let number = typed.trim().trim_end_matches('%').trim();
+    number.parse::<f64>().ok().map(|percent| percent / 100.0)
+}
+
 /// What drives the robot.
 pub fn mode_ui(ui: &mut egui::Ui, s: &Settings, view: &ControlsView, out: &mut Vec<Command>) {
     let mut mode = s.mode;
@@ -232,12 +238,10 @@ pub fn playback_ui(
     let corners = ui.add(
         egui::Slider::new(&mut s.corner_overlap, CORNER_OVERLAP_RANGE)
             .text("rounded corners")
-            // A share of the move, shown as a percentage of it.
+            // A share of the move, shown as a percentage of it, in whole percent.
+            .max_decimals(2)
             .custom_formatter(|share, _| format!("{:.0} %", share * 100.0))
-            .custom_parser(|typed| {
-                let number = typed.trim().trim_end_matches('%').trim();
-                number.parse::<f64>().ok().map(|percent| percent / 100.0)
-            }),
+            .custom_parser(share_from_percent),
     );
     let corners = explained(ui, corners, Control::CornerRounding, h);
     if corners.drag_stopped() || (corners.changed() && !corners.dragged()) {
@@ -476,4 +480,17 @@ pub fn share_ui(ui: &mut egui::Ui, s: &mut Settings, view: &ControlsView, out: &
         explained(ui, interval, Control::CsvInterval, h);
         ui.label("per row");
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share_from_percent;
+
+    #[test]
+    fn a_share_is_typed_in_percent() {
+        assert_eq!(share_from_percent("12"), Some(0.12));
+        assert_eq!(share_from_percent(" 12 % "), Some(0.12));
+        assert_eq!(share_from_percent("12%"), Some(0.12));
+        assert_eq!(share_from_percent("twelve"), None);
+    }
 }

@@ -319,15 +319,21 @@ fn workspace_map_ui(
     let texture = map_texture(ui.ctx(), view.workspace.revision, slice, map);
     let (rect, picked) =
         ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::click_and_drag());
-    let picked =
-        picked.on_hover_text("Click or drag on the map to put the target there (its z and α stay)");
-    picked.widget_info(|| {
-        egui::WidgetInfo::labeled(
-            egui::Role::Image,
-            true,
-            "Workspace map: click to move the target",
-        )
-    });
+    // Only a horizontal slice's x and y are the target's to set.
+    let picked = if matches!(slice.plane, h4_core::SlicePlane::Horizontal { .. }) {
+        let picked = picked
+            .on_hover_text("Click or drag on the map to put the target there (its z and α stay)");
+        picked.widget_info(|| {
+            egui::WidgetInfo::labeled(
+                egui::Role::Image,
+                true,
+                "Workspace map: click to move the target",
+            )
+        });
+        picked
+    } else {
+        picked
+    };
     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 1.0), egui::pos2(1.0, 0.0));
     ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
     // The target on the map (x right, y up).
@@ -380,9 +386,8 @@ fn move_target_on_map(
     target: &mut PlatePose,
     out: &mut Vec<Command>,
 ) {
-    let (h4_core::SlicePlane::Horizontal { .. }, true) =
-        (slice.plane, picked.clicked() || picked.dragged())
-    else {
+    let moved = picked.clicked() || picked.dragged() || picked.drag_stopped();
+    let (h4_core::SlicePlane::Horizontal { .. }, true) = (slice.plane, moved) else {
         return;
     };
     let Some(at) = picked.interact_pointer_pos() else {
@@ -392,8 +397,11 @@ fn move_target_on_map(
     let share = |p: f32, lo: f32, span: f32| f64::from(((p - lo) / span).clamp(0.0, 1.0));
     let (u0, u1) = slice.u_range_m;
     let (v0, v1) = slice.v_range_m;
-    target.position.x = u0 + share(at.x, rect.left(), rect.width()) * (u1 - u0);
-    target.position.y = v0 + share(rect.bottom() - at.y, 0.0, rect.height()) * (v1 - v0);
+    let mut moved_to = *target;
+    moved_to.position.x = u0 + share(at.x, rect.left(), rect.width()) * (u1 - u0);
+    moved_to.position.y = v0 + share(rect.bottom() - at.y, 0.0, rect.height()) * (v1 - v0);
+    *target = crate::settings::TARGET_BOUNDS.clamp(moved_to, *target);
+    // Settled on a click and when a drag ends.
     out.push(Command::TargetChanged {
         settled: !picked.dragged(),
     });

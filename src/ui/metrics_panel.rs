@@ -132,7 +132,7 @@ pub fn metrics_ui(
             ui.label(title);
         }
         metrics_grid(ui, "metrics_last", last, max_torque_nm, compact);
-        // Below the rows, so they stay in sight in a short cell; the red row points here.
+        // Below the rows, so they stay in sight in a short cell (the red row shows the share).
         if let Some(warning) = saturation_warning(last) {
             ui.colored_label(RED, warning);
         }

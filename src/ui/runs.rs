@@ -136,14 +136,11 @@ fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>)
                 ui.label(s.motion_law.name());
                 ui.monospace(format!("{:.2}", s.payload_kg));
                 for (k, value) in f.iter().enumerate() {
-                    let text = egui::RichText::new(format!("{value:.2}")).monospace();
+                    let shown = as_shown(*value);
                     // Ties as shown: 4.7312 and 4.7305 both read 4.73, and both are best.
-                    let as_shown = |v: f64| (v * 100.0).round();
-                    let text = if as_shown(*value) <= as_shown(best[k]) && count > 1 {
-                        text.color(GREEN)
-                    } else {
-                        text
-                    };
+                    let best_here = shown == as_shown(best[k]) && count > 1;
+                    let text = egui::RichText::new(shown).monospace();
+                    let text = if best_here { text.color(GREEN) } else { text };
                     ui.label(text);
                 }
                 ui.end_row();
@@ -152,6 +149,11 @@ fn table_ui(ui: &mut egui::Ui, library: &mut RunLibrary, out: &mut Vec<Command>)
     if let Some((id, name)) = renamed {
         library.rename(id, &name);
     }
+}
+
+/// A figure as the table shows it (two decimals).
+fn as_shown(value: f64) -> String {
+    format!("{value:.2}")
 }
 
 /// Overlay, Pin, Load and Delete for one run.
@@ -204,4 +206,17 @@ fn shown_figures(e: &RunEntry) -> [f64; 6] {
         *v = if v.is_finite() { *v * k } else { f64::INFINITY };
     }
     f
+}
+
+#[cfg(test)]
+mod tests {
+    use super::as_shown;
+
+    /// Two runs whose peak speeds differ past the second decimal read the same, so both are
+    /// marked best.
+    #[test]
+    fn figures_tie_as_they_are_shown() {
+        assert_eq!(as_shown(4.7312), as_shown(4.7305));
+        assert_ne!(as_shown(4.7312), as_shown(4.7249));
+    }
 }

@@ -72,6 +72,7 @@ pub(crate) fn check_reachable(
     trajectory: &PlateTrajectory,
     mode: WorkingMode,
 ) -> Result<(), SimError> {
+    trajectory.validate()?;
     let span = trajectory.pose_span_s();
     let n = if span > 0.0 {
         let share = (span / trajectory.duration_s()).clamp(0.0, 1.0);
@@ -96,7 +97,37 @@ pub(crate) fn check_reachable(
 mod tests {
     use super::*;
     use crate::kinematics::Branch;
-    use crate::trajectory::AdeptCycle;
+    use crate::trajectory::{AdeptCycle, TrajectoryError};
+
+    /// A cycle whose ends are in reach but whose lift is not (raised 0.4 m, to z = −0.12 m, at
+    /// x = ±0.15 m) is refused, at a time inside its move: the check samples the path between
+    /// the ends, not the ends alone. A negative dwell, which would leave part of the return
+    /// unchecked, is refused as such.
+    #[test]
+    fn a_cycle_out_of_reach_between_its_ends_is_refused() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let mode = WorkingMode::ELBOW_OUT;
+        let mut high = AdeptCycle::new(0.84).unwrap();
+        for end in [high.start, high.end] {
+            assert!(robot.trackable_configuration(&end, mode).is_ok());
+        }
+        high.height_m = 0.4;
+        match check_reachable(&robot, &PlateTrajectory::Adept(high), mode) {
+            Err(SimError::Unreachable { t_s, .. }) => {
+                assert!(t_s > high.dwell_s && t_s < high.outgoing_pass_s(), "{t_s}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let mut negative = AdeptCycle::new(0.84).unwrap();
+        negative.dwell_s = -0.01;
+        assert!(matches!(
+            check_reachable(&robot, &PlateTrajectory::Adept(negative), mode),
+            Err(SimError::Trajectory(TrajectoryError::Invalid {
+                field: "dwell_s",
+                ..
+            }))
+        ));
+    }
 
     /// A cache seeded as if it had passed a cycle that is out of reach (turned to 89°: a rod
     /// hits a lateral bar on the way) skips the check for exactly that key, and runs it,

@@ -76,8 +76,19 @@ impl PlateTrajectory {
         }
     }
 
+    /// Checks what a trajectory's own constructor cannot: an Adept cycle's public fields (a
+    /// negative dwell would break [`Self::pose_span_s`]'s claim, for one). A move and a hold are
+    /// checked when built.
+    pub fn validate(&self) -> Result<(), TrajectoryError> {
+        match self {
+            Self::Adept(a) => a.validate(),
+            Self::Hold(_) | Self::Move(_) => Ok(()),
+        }
+    }
+
     /// The first part of a pass that holds every pose of the pass (s): all of a move, the
-    /// Adept cycle's outgoing half ([`AdeptCycle::outgoing_pass_s`]: the return retraces it).
+    /// Adept cycle's outgoing half ([`AdeptCycle::outgoing_pass_s`]: the return retraces it;
+    /// for a cycle that [`Self::validate`] accepts).
     pub fn pose_span_s(&self) -> f64 {
         match self {
             Self::Hold(_) => 0.0,
