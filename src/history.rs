@@ -46,6 +46,22 @@ impl Series {
         &self.points[start..]
     }
 
+    /// Whether this series and `other`, recorded at the same instants, draw as one curve from
+    /// `from_x` on: within 0.1 % of their largest magnitude, and not both zero (a symmetric
+    /// cycle moves some legs alike, and one curve then hides the other).
+    pub fn coincides_with(&self, other: &Series, from_x: f64) -> bool {
+        let (a, b) = (self.since(from_x), other.since(from_x));
+        if a.len() != b.len() || a.is_empty() {
+            return false;
+        }
+        let (mut largest, mut apart) = (0.0_f64, 0.0_f64);
+        for (p, q) in a.iter().zip(b) {
+            largest = largest.max(p.y.abs()).max(q.y.abs());
+            apart = apart.max((p.y - q.y).abs());
+        }
+        largest > 0.0 && apart <= 1e-3 * largest
+    }
+
     pub fn len(&self) -> usize {
         self.points.len()
     }
@@ -292,6 +308,30 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Equal curves coincide, a 1 % difference does not, nor do two zero curves (nothing to
+    /// hide) or series of different lengths; only the window counts.
+    #[test]
+    fn curves_that_draw_as_one_are_found() {
+        let series = |f: &dyn Fn(f64) -> f64| {
+            let mut s = Series::default();
+            for k in 0..100 {
+                let x = f64::from(k) * 0.01;
+                s.push(x, f(x), 1000);
+            }
+            s
+        };
+        let sine = series(&|x| x.sin());
+        assert!(sine.coincides_with(&series(&|x| x.sin()), 0.0));
+        assert!(!sine.coincides_with(&series(&|x| 1.01 * x.sin()), 0.0));
+        assert!(!series(&|_| 0.0).coincides_with(&series(&|_| 0.0), 0.0));
+        let mut shorter = series(&|x| x.sin());
+        shorter.points.pop();
+        assert!(!sine.coincides_with(&shorter, 0.0));
+        let late = series(&|x| if x < 0.5 { 0.0 } else { x.sin() });
+        assert!(late.coincides_with(&sine, 0.5));
+        assert!(!late.coincides_with(&sine, 0.0));
+    }
 
     #[test]
     fn decimation_keeps_each_columns_extremes() {

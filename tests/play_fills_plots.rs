@@ -36,3 +36,30 @@ fn choose_controller_then_play_advances_and_plots() {
     h.run_steps(10);
     assert_eq!(h.state().sim_time_s(), paused_at, "pause holds the time");
 }
+
+/// The Adept cycle moves the legs in pairs, so their curves draw as one: the legend says which
+/// coincide; turning the plate during the transfer breaks the symmetry, and the note goes.
+#[test]
+fn the_legend_says_which_curves_coincide() {
+    let run = |rotation_deg: f64| {
+        let settings = Settings {
+            rotation_deg,
+            playback_speed: 1.0,
+            ..Settings::default()
+        };
+        let mut h = support::harness(H4App::headless(settings));
+        h.run_steps(2);
+        h.get_by_label("Play").click();
+        let mut frames = 0;
+        while h.state().sim_time_s() < 0.5 && frames < 600 {
+            h.run_steps(5);
+            frames += 5;
+        }
+        h.query_all_by_label_contains("e1 = ").count()
+    };
+    assert!(
+        run(0.0) >= 1,
+        "the paper's cycle: a pair of error curves coincides"
+    );
+    assert_eq!(run(40.0), 0, "a turning plate: no two legs alike");
+}

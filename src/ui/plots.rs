@@ -240,11 +240,11 @@ fn time_chart_ui(
             let short = format!("{} ({})", chart.short_title, chart.unit);
             ui.label(egui::RichText::new(short).small().strong())
                 .on_hover_text(title);
-            legend_ui(ui, chart, &mut hidden);
+            legend_ui(ui, chart, &mut hidden, from);
         });
     } else {
         title_ui(ui, &title);
-        legend_ui(ui, chart, &mut hidden);
+        legend_ui(ui, chart, &mut hidden, from);
     }
     ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
     chart_ui(
@@ -551,7 +551,7 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
 
 /// The series names in their colours, above the chart (a legend inside it would hide the newest
 /// samples at the right edge). Clicking a name hides or shows its series.
-fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
+fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4], from: f64) {
     ui.horizontal(|ui| {
         ui.set_max_width(ui.available_width());
         ui.spacing_mut().item_spacing.x = 6.0;
@@ -578,7 +578,24 @@ fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4]) {
                 *off = !*off;
             }
         }
+        coinciding_ui(ui, c, hidden, from);
     });
+}
+
+/// Which shown curves draw as one (the later hides the earlier), e.g. "e1 = e3".
+fn coinciding_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &[bool; 4], from: f64) {
+    let shown = |i: usize| !hidden.get(i).copied().unwrap_or(false);
+    let n = c.current.len().min(c.names.len());
+    let pairs: Vec<String> = (0..n)
+        .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+        .filter(|&(i, j)| shown(i) && shown(j))
+        .filter(|&(i, j)| c.current[i].coincides_with(&c.current[j], from))
+        .map(|(i, j)| format!("{} = {}", c.names[i], c.names[j]))
+        .collect();
+    if !pairs.is_empty() {
+        ui.label(egui::RichText::new(pairs.join(", ")).small().weak())
+            .on_hover_text("These curves coincide (the cycle moves these legs alike): the later one hides the earlier. Click a name to hide one.");
+    }
 }
 
 fn chart_ui(
