@@ -247,19 +247,20 @@ impl H4App {
             .default_size(300.0)
             .min_size(260.0)
             .show(ui, |ui| {
+                // The lesson stays at the top while the views below it scroll (the workspace
+                // map a step talks about may be below the fold).
+                if let Some(progress) = self.settings.lesson {
+                    let state = configuration.as_ref().map(|c| crate::lessons::LessonState {
+                        robot,
+                        configuration: c,
+                        settings: &self.settings,
+                        assembly_mode_count,
+                    });
+                    ui::learn_ui(ui, progress, state.as_ref(), out);
+                    ui.separator();
+                }
                 egui::ScrollArea::vertical()
                     .show(ui, |ui| {
-                        if let Some(progress) = self.settings.lesson {
-                            let state =
-                                configuration.as_ref().map(|c| crate::lessons::LessonState {
-                                    robot,
-                                    configuration: c,
-                                    settings: &self.settings,
-                                    assembly_mode_count,
-                                });
-                            ui::learn_ui(ui, progress, state.as_ref(), out);
-                            ui.separator();
-                        }
                         let view = ui::KinematicsView {
                             assembly: self.assembly.as_ref().map(|(_, m)| m),
                             assembly_pick: self.assembly_pick,
