@@ -25,6 +25,9 @@ pub(crate) fn nearest_index<T>(items: &[T], t: f64, time: impl Fn(&T) -> f64) ->
 pub const MOTORS: usize = 4;
 pub const AXES: usize = 3;
 
+/// Samples apart that [`Series::coincides_with`] compares (8 ms at the plots' 2 ms record).
+const COINCIDENCE_STRIDE: usize = 4;
+
 /// A series bounded by length; trimmed in chunks so pushing stays O(1) amortised.
 #[derive(Clone, Debug, Default)]
 pub struct Series {
@@ -48,14 +51,15 @@ impl Series {
 
     /// Whether this series and `other`, recorded at the same instants, draw as one curve from
     /// `from_x` on: within 0.1 % of their largest magnitude, and not both zero (a symmetric
-    /// cycle moves some legs alike, and one curve then hides the other).
+    /// cycle moves some legs alike, and one curve then hides the other). Every
+    /// [`COINCIDENCE_STRIDE`]th sample is compared: it runs every frame, for every pair.
     pub fn coincides_with(&self, other: &Series, from_x: f64) -> bool {
         let (a, b) = (self.since(from_x), other.since(from_x));
         if a.len() != b.len() || a.is_empty() {
             return false;
         }
         let (mut largest, mut apart) = (0.0_f64, 0.0_f64);
-        for (p, q) in a.iter().zip(b) {
+        for (p, q) in a.iter().zip(b).step_by(COINCIDENCE_STRIDE) {
             largest = largest.max(p.y.abs()).max(q.y.abs());
             apart = apart.max((p.y - q.y).abs());
         }
