@@ -60,12 +60,8 @@ fn the_jacobian_panel_shows_the_spec_entries_at_home() {
     assert!(h.query_all_by_label_contains("2.025").count() >= 1);
 }
 
-/// The workspace map fills over a few frames and then reports the reachable share.
-#[test]
-fn the_workspace_map_fills_and_reports() {
-    let mut settings = kinematic();
-    settings.views.workspace = true;
-    let mut h = support::harness(H4App::headless(settings));
+/// Runs frames until the workspace map reports its reachable share (at most 400).
+fn run_until_the_map_is_done(h: &mut egui_kittest::Harness<'_, H4App>) {
     let mut frames = 0;
     while h
         .query_by_label_contains("% of this ±0.5 m square is reachable")
@@ -75,6 +71,15 @@ fn the_workspace_map_fills_and_reports() {
         frames += 1;
         assert!(frames < 400, "the map never finished");
     }
+}
+
+/// The workspace map fills over a few frames and then reports the reachable share.
+#[test]
+fn the_workspace_map_fills_and_reports() {
+    let mut settings = kinematic();
+    settings.views.workspace = true;
+    let mut h = support::harness(H4App::headless(settings));
+    run_until_the_map_is_done(&mut h);
     h.get_by_label_contains("% of this ±0.5 m square is reachable");
     h.get_by_label_contains("the plate can turn from α = -74");
 }
@@ -87,15 +92,7 @@ fn a_click_on_the_workspace_map_moves_the_target() {
     settings.views.workspace = true;
     settings.target.position.x = 0.1;
     let mut h = support::harness(H4App::headless(settings));
-    let mut frames = 0;
-    while h
-        .query_by_label_contains("% of this ±0.5 m square is reachable")
-        .is_none()
-    {
-        h.run_steps(1);
-        frames += 1;
-        assert!(frames < 400, "the map never finished");
-    }
+    run_until_the_map_is_done(&mut h);
     let map = h
         .get_by_label("Workspace map: click to move the target")
         .rect();
