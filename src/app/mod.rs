@@ -847,15 +847,11 @@ impl H4App {
 
     /// Switches mode, starting the new run where the robot is; `send` moves it to the target.
     fn set_mode(&mut self, mode: Mode, send: bool) {
-        if mode.is_dynamic() && self.settings.lesson.take().is_some() {
-            // A lesson lives beside the kinematic view: it closes, giving back the scene from
-            // before it, and the mode chosen applies.
-            if let Some(scene) = self.before_lesson.take() {
-                scene.restore(&mut self.settings);
-            }
+        // A lesson lives beside the kinematic view: it closes, giving back the scene from
+        // before it, and the mode chosen applies.
+        if mode.is_dynamic() && self.leave_lesson(true) {
             self.settings.mode = mode;
             self.restart_from_settings();
-            self.said_lesson_closed();
             return;
         }
         let from = self.displayed().map(|d| d.1);
@@ -881,19 +877,27 @@ impl H4App {
         self.notices.retain(|n| n.is_error || n.detail.is_some());
     }
 
-    fn said_lesson_closed(&mut self) {
+    /// Closes an open lesson for a dynamic mode and says so; `give_back` restores the scene
+    /// from before it. Whether one was open.
+    fn leave_lesson(&mut self, give_back: bool) -> bool {
+        if self.settings.lesson.take().is_none() {
+            return false;
+        }
+        if let Some(scene) = self.before_lesson.take().filter(|_| give_back) {
+            scene.restore(&mut self.settings);
+        }
         self.drop_scene_notices();
         self.notices.push(Notice::info(
             "Lesson closed: lessons run in the kinematic mode. Learn opens them again.",
         ));
+        true
     }
 
     /// A lesson shows beside the kinematic view only: a scenario loaded in a dynamic mode (a
     /// preset, a run or a gain map cell) closes it, keeping what was loaded.
     fn close_lesson_out_of_sight(&mut self) {
-        if self.settings.mode.is_dynamic() && self.settings.lesson.take().is_some() {
-            self.before_lesson = None;
-            self.said_lesson_closed();
+        if self.settings.mode.is_dynamic() {
+            self.leave_lesson(false);
         }
     }
 

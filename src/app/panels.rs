@@ -136,20 +136,7 @@ impl H4App {
     /// egui's zoom: the user's text size, larger while presenting. (In the browser the page's
     /// own zoom, Ctrl + and Ctrl −, comes on top through the device pixel ratio.)
     fn apply_zoom(&self, ctx: &egui::Context) {
-        // egui's small text is 9 pt: too small for captions read off a projector.
-        if ctx
-            .global_style()
-            .text_styles
-            .get(&egui::TextStyle::Small)
-            .map(|f| f.size)
-            != Some(SMALL_PT)
-        {
-            ctx.all_styles_mut(|style| {
-                style
-                    .text_styles
-                    .insert(egui::TextStyle::Small, egui::FontId::proportional(SMALL_PT));
-            });
-        }
+        apply_small_text_size(ctx);
         let presenting = if self.settings.presentation {
             PRESENTATION_ZOOM
         } else {
@@ -563,6 +550,24 @@ impl H4App {
                 rects
             })
             .inner
+    }
+}
+
+/// egui's small text is 9 pt: too small for captions read off a projector. Set once, in every
+/// theme's style (checked each frame: tests run the app without eframe's creation context).
+fn apply_small_text_size(ctx: &egui::Context) {
+    if ctx
+        .global_style()
+        .text_styles
+        .get(&egui::TextStyle::Small)
+        .map(|f| f.size)
+        != Some(SMALL_PT)
+    {
+        ctx.all_styles_mut(|style| {
+            style
+                .text_styles
+                .insert(egui::TextStyle::Small, egui::FontId::proportional(SMALL_PT));
+        });
     }
 }
 

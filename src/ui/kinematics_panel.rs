@@ -319,8 +319,7 @@ fn workspace_map_ui(
     let texture = map_texture(ui.ctx(), view.workspace.revision, slice, map);
     let (rect, picked) =
         ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::click_and_drag());
-    // Only a horizontal slice's x and y are the target's to set.
-    let picked = if matches!(slice.plane, h4_core::SlicePlane::Horizontal { .. }) {
+    let picked = if moves_target(slice) {
         let picked = picked
             .on_hover_text("Click or drag on the map to put the target there (its z and α stay)");
         picked.widget_info(|| {
@@ -336,15 +335,10 @@ fn workspace_map_ui(
     };
     let uv = egui::Rect::from_min_max(egui::pos2(0.0, 1.0), egui::pos2(1.0, 0.0));
     ui.painter().image(texture.id(), rect, uv, Color32::WHITE);
-    // The target on the map (x right, y up).
-    let (u0, u1) = slice.u_range_m;
-    let (v0, v1) = slice.v_range_m;
     map_axes(ui, rect, slice);
+    // The target on the map.
     let t = view.target.position;
-    let at = egui::pos2(
-        rect.left() + ((t.x - u0) / (u1 - u0)) as f32 * rect.width(),
-        rect.bottom() - ((t.y - v0) / (v1 - v0)) as f32 * rect.height(),
-    );
+    let at = map_frame(rect, slice).transform_pos(egui::pos2(t.x as f32, t.y as f32));
     if rect.contains(at) {
         ui.painter()
             .circle_stroke(at, 5.0, egui::Stroke::new(2.0, Color32::WHITE));
@@ -353,7 +347,7 @@ fn workspace_map_ui(
         format!(
             "{:.0} % of this ±{:.1} m square is reachable",
             100.0 * slice.reachable_fraction(),
-            u1
+            slice.u_range_m.1
         )
     } else {
         format!("computing… {:.0} %", 100.0 * slice.progress())
@@ -379,6 +373,20 @@ fn workspace_map_ui(
     picked
 }
 
+/// Only a horizontal slice's x and y are the target's to set.
+fn moves_target(slice: &h4_core::WorkspaceSlice) -> bool {
+    matches!(slice.plane, h4_core::SlicePlane::Horizontal { .. })
+}
+
+/// Metres on the slice (x, and y or z) to points on its map (x right, the other axis up); its
+/// inverse takes a point back.
+fn map_frame(rect: egui::Rect, slice: &h4_core::WorkspaceSlice) -> egui::emath::RectTransform {
+    let (u0, u1) = slice.u_range_m;
+    let (v0, v1) = slice.v_range_m;
+    let metres = egui::Rect::from_x_y_ranges(u0 as f32..=u1 as f32, v1 as f32..=v0 as f32);
+    egui::emath::RectTransform::from_to(metres, rect)
+}
+
 /// A click or drag on a horizontal slice's map moves the target's x and y there.
 fn move_target_on_map(
     picked: &egui::Response,
@@ -387,19 +395,18 @@ fn move_target_on_map(
     out: &mut Vec<Command>,
 ) {
     let moved = picked.clicked() || picked.dragged() || picked.drag_stopped();
-    let (h4_core::SlicePlane::Horizontal { .. }, true) = (slice.plane, moved) else {
+    let Some(at) = picked
+        .interact_pointer_pos()
+        .filter(|_| moved && moves_target(slice))
+    else {
         return;
     };
-    let Some(at) = picked.interact_pointer_pos() else {
-        return;
-    };
-    let rect = picked.rect;
-    let share = |p: f32, lo: f32, span: f32| f64::from(((p - lo) / span).clamp(0.0, 1.0));
-    let (u0, u1) = slice.u_range_m;
-    let (v0, v1) = slice.v_range_m;
+    let on_slice = map_frame(picked.rect, slice)
+        .inverse()
+        .transform_pos(picked.rect.clamp(at));
     let mut moved_to = *target;
-    moved_to.position.x = u0 + share(at.x, rect.left(), rect.width()) * (u1 - u0);
-    moved_to.position.y = v0 + share(rect.bottom() - at.y, 0.0, rect.height()) * (v1 - v0);
+    moved_to.position.x = f64::from(on_slice.x);
+    moved_to.position.y = f64::from(on_slice.y);
     *target = crate::settings::TARGET_BOUNDS.clamp(moved_to, *target);
     // Settled on a click and when a drag ends.
     out.push(Command::TargetChanged {
