@@ -225,7 +225,7 @@ fn run_writes_a_complete_summary_and_csv() {
     );
     assert_eq!(v["plant_step"], "auto");
     assert_eq!(v["plant_dt_s"], 1e-3);
-    assert_eq!(v["integrator"], "rk4");
+    assert_eq!(v["integrator"], "rkn4");
 }
 
 #[test]

@@ -168,31 +168,52 @@ pub(crate) fn condition_number(m: &DMat4) -> f64 {
     }
 }
 
-/// Solves M·x = b for a symmetric positive definite M by Cholesky, M = L·Lᵀ; None if M is not
-/// positive definite. Written out for 4×4 (it runs four times per plant step): l_ij is L's
-/// entry, d_i the pivot before its square root, k_i = 1/l_ii.
-pub(crate) fn solve_spd(m: &DMat4, b: DVec4) -> Option<DVec4> {
-    // Column-major, and M is symmetric: a[j][i] = a[i][j] = M_ij.
-    let a = m.to_cols_array_2d();
-    let pivot = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d.sqrt());
-    let k0 = pivot(a[0][0])?;
-    let (l10, l20, l30) = (a[0][1] * k0, a[0][2] * k0, a[0][3] * k0);
-    let k1 = pivot(a[1][1] - l10 * l10)?;
-    let l21 = (a[1][2] - l20 * l10) * k1;
-    let l31 = (a[1][3] - l30 * l10) * k1;
-    let k2 = pivot(a[2][2] - l20 * l20 - l21 * l21)?;
-    let l32 = (a[2][3] - l30 * l20 - l31 * l21) * k2;
-    let k3 = pivot(a[3][3] - l30 * l30 - l31 * l31 - l32 * l32)?;
-    // L·y = b, then Lᵀ·x = y.
-    let y0 = b.x * k0;
-    let y1 = (b.y - l10 * y0) * k1;
-    let y2 = (b.z - l20 * y0 - l21 * y1) * k2;
-    let y3 = (b.w - l30 * y0 - l31 * y1 - l32 * y2) * k3;
-    let x3 = y3 * k3;
-    let x2 = (y2 - l32 * x3) * k2;
-    let x1 = (y1 - l21 * x2 - l31 * x3) * k1;
-    let x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) * k0;
-    Some(DVec4::new(x0, x1, x2, x3))
+/// The Cholesky factor of a 4×4 symmetric positive definite M = L·Lᵀ, written out (it runs
+/// at every plant stage): l_ij is L's entry below the diagonal, k_i = 1/l_ii. Factored once,
+/// it solves for every right-hand side at that M (two Nyström stages share one).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Cholesky {
+    /// l10, l20, l30, l21, l31, l32.
+    lower: [f64; 6],
+    k: DVec4,
+}
+
+impl Cholesky {
+    /// L, or None if M is not positive definite.
+    #[inline]
+    pub(crate) fn factor(m: &DMat4) -> Option<Self> {
+        // Column-major, and M is symmetric: a[j][i] = a[i][j] = M_ij.
+        let a = m.to_cols_array_2d();
+        let pivot = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d.sqrt());
+        let k0 = pivot(a[0][0])?;
+        let (l10, l20, l30) = (a[0][1] * k0, a[0][2] * k0, a[0][3] * k0);
+        let k1 = pivot(a[1][1] - l10 * l10)?;
+        let l21 = (a[1][2] - l20 * l10) * k1;
+        let l31 = (a[1][3] - l30 * l10) * k1;
+        let k2 = pivot(a[2][2] - l20 * l20 - l21 * l21)?;
+        let l32 = (a[2][3] - l30 * l20 - l31 * l21) * k2;
+        let k3 = pivot(a[3][3] - l30 * l30 - l31 * l31 - l32 * l32)?;
+        Some(Self {
+            lower: [l10, l20, l30, l21, l31, l32],
+            k: DVec4::new(k0, k1, k2, k3),
+        })
+    }
+
+    /// x with M·x = b: L·y = b, then Lᵀ·x = y.
+    #[inline]
+    pub(crate) fn solve(&self, b: DVec4) -> DVec4 {
+        let [l10, l20, l30, l21, l31, l32] = self.lower;
+        let [k0, k1, k2, k3] = self.k.to_array();
+        let y0 = b.x * k0;
+        let y1 = (b.y - l10 * y0) * k1;
+        let y2 = (b.z - l20 * y0 - l21 * y1) * k2;
+        let y3 = (b.w - l30 * y0 - l31 * y1 - l32 * y2) * k3;
+        let x3 = y3 * k3;
+        let x2 = (y2 - l32 * x3) * k2;
+        let x1 = (y1 - l21 * x2 - l31 * x3) * k1;
+        let x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) * k0;
+        DVec4::new(x0, x1, x2, x3)
+    }
 }
 
 #[cfg(test)]
@@ -223,14 +244,14 @@ mod tests {
             assert!((mat * v - *lambda * v).length() < 1e-12, "{lambda}");
         }
         let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
-        let x = solve_spd(&m, b).unwrap();
+        let x = Cholesky::factor(&m).unwrap().solve(b);
         assert!((m * x - b).length() < 1e-14);
-        assert!(solve_spd(&(-m), b).is_none());
+        assert!(Cholesky::factor(&(-m)).is_none());
         // Symmetric with a positive first pivot, indefinite further down: each pivot is checked.
         for k in 1..4 {
             let mut indefinite = m;
             indefinite.col_mut(k)[k] = -1.0;
-            assert!(solve_spd(&indefinite, b).is_none(), "pivot {k}");
+            assert!(Cholesky::factor(&indefinite).is_none(), "pivot {k}");
         }
     }
 

@@ -264,8 +264,9 @@ fn singular_pose_is_reported() {
 
 #[test]
 fn a_runaway_into_a_singularity_is_called_unstable() {
-    // Found in the app: Kp 5000, Kd 0 with the torque limit drifts the plate towards α = −90°
-    // before any joint error reaches the runaway threshold.
+    // Found in the app: Kp 5000, Kd 0 with the torque limit drifts the plate towards α = ±90°
+    // (the parallel singularity) before any joint error reaches the runaway threshold; which
+    // way it turns is chaotic too (−90° with RK4, +90° with RKN4).
     let mut sim = high_gain_adept(ControllerKind::Dynamic, true);
     let err = sim
         .advance(6.0, |r| assert!(r.theta.is_finite()))
@@ -283,7 +284,7 @@ fn a_runaway_into_a_singularity_is_called_unstable() {
             ..
         } => {
             assert!(reason.is_instability());
-            assert!(alpha < -1.0, "α = {alpha} rad");
+            assert!(alpha.abs() > 1.0, "α = {alpha} rad");
         }
         SimError::Halted {
             reason: reason @ HaltReason::JointRunaway { .. },

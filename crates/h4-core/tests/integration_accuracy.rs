@@ -107,26 +107,35 @@ fn step_halving(config: SimConfig, cycle_time_s: f64) -> ([f64; 3], [f64; 2]) {
 /// Step halving on the default dynamic-control Adept cycle (0.84 s; the torque stays far from
 /// the limit, so the servo never clips). The controller holds its command over whole plant
 /// steps, switching it only at step boundaries, so between switches the plant is smooth and
-/// RK4 keeps its fourth order: the error shrinks 17.4× and 17.7× per halving (16× plus a
-/// little from the next order). Semi-implicit Euler gives 2×, a third-order scheme would give
-/// 8×; broken RK4 variants tried gave 3.8–4.8× (wrong weights 1-3-1-1), 8.7–9.3× (last
-/// stage from a2), 14.6 then 11.6× (third stage placed at θ̇0), 2.3–3.0× (torque held over
-/// the step); a controller sample firing a step late left the error flat (1.0×). The error
-/// at 125 µs, 9e-11 rad, also bounds that of the default 100 µs step, far below the tracking
-/// error of 0.55 mrad.
+/// both fourth-order schemes keep their order: RK4's error shrinks 17.4× and 17.7× per halving
+/// (16× plus a little from the next order), RKN4's (the default) likewise. Semi-implicit Euler
+/// gives 2×, a third-order scheme would give 8×; broken RK4 variants tried gave 3.8–4.8× (wrong
+/// weights 1-3-1-1), 8.7–9.3× (last stage from a2), 14.6 then 11.6× (third stage placed at
+/// θ̇0), 2.3–3.0× (torque held over the step); a controller sample firing a step late left the
+/// error flat (1.0×). The error at 125 µs, 9e-11 rad, also bounds that of the default 100 µs
+/// step, far below the tracking error of 0.55 mrad.
 #[test]
-fn rk4_converges_at_fourth_order_on_the_adept_cycle() {
-    let rk4 = SimConfig::default();
-    assert_eq!(rk4.integrator, Integrator::Rk4);
-    let (errors, ratios) = step_halving(rk4, 0.84);
-    eprintln!("RK4: errors {errors:?} rad, ratios {ratios:.2?}");
-    for r in ratios {
+fn rk4_and_rkn4_converge_at_fourth_order_on_the_adept_cycle() {
+    assert_eq!(SimConfig::default().integrator, Integrator::Rkn4);
+    for integrator in [Integrator::Rkn4, Integrator::Rk4] {
+        let config = SimConfig {
+            integrator,
+            ..SimConfig::default()
+        };
+        let (errors, ratios) = step_halving(config, 0.84);
+        eprintln!("{integrator:?}: errors {errors:?} rad, ratios {ratios:.2?}");
+        for r in ratios {
+            assert!(
+                (12.0..24.0).contains(&r),
+                "{integrator:?} halving ratios {ratios:?} (errors {errors:?})"
+            );
+        }
         assert!(
-            (12.0..24.0).contains(&r),
-            "RK4 halving ratios {ratios:?} (errors {errors:?})"
+            errors[2] < 1e-9,
+            "{integrator:?} error at 125 µs: {:e} rad",
+            errors[2]
         );
     }
-    assert!(errors[2] < 1e-9, "RK4 error at 125 µs: {:e} rad", errors[2]);
 
     // Semi-implicit Euler: first order (1.99× per halving), 1.5e-4 rad off at 125 µs.
     let euler = SimConfig {

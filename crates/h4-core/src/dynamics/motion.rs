@@ -33,7 +33,22 @@ impl<'a> MotionKinematics<'a> {
         a_inverse: &DMat4,
         theta_dot: DVec4,
     ) -> Self {
-        let jacobian = configuration.jacobian_from(a_inverse);
+        Self::from_jacobian(
+            configuration,
+            a_inverse,
+            configuration.jacobian_from(a_inverse),
+            theta_dot,
+        )
+    }
+
+    /// [`Self::from_inverse`] with J = A⁻¹B also at hand: stages at one configuration share it.
+    #[inline]
+    pub(crate) fn from_jacobian(
+        configuration: &'a Configuration,
+        a_inverse: &DMat4,
+        jacobian: DMat4,
+        theta_dot: DVec4,
+    ) -> Self {
         let twist = jacobian * theta_dot;
         let twist_rate_bias = configuration.twist_rate_bias_from(a_inverse, theta_dot, twist);
         Self {

@@ -8,7 +8,8 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
-use crate::linalg;
+use crate::kinematics::Configuration;
+use crate::linalg::{self, Cholesky};
 use crate::params::Params;
 
 /// How the rods' mass is represented.
@@ -147,10 +148,15 @@ impl Plant {
 
     /// M(θ) and q(θ, θ̇) − Q_g(θ): M·θ̈ + q − Q_g = τ − τ_friction.
     pub fn mass_matrix_and_bias(&self, motion: &MotionKinematics<'_>) -> (DMat4, DVec4) {
-        let cfg = motion.configuration;
-        let j = motion.jacobian;
-        let jt = j.transpose();
-        let g = DVec3::new(0.0, 0.0, -self.gravity);
+        (
+            self.mass_matrix(motion.configuration, &motion.jacobian),
+            self.bias(motion),
+        )
+    }
+
+    /// M(θ), from the configuration and its J alone.
+    #[inline]
+    fn mass_matrix(&self, cfg: &Configuration, j: &DMat4) -> DMat4 {
         let masses = self.joint_masses(&cfg.leg_joint);
         let plate = PlateMass::new(
             &cfg.joint_offsets,
@@ -167,12 +173,19 @@ impl Plant {
             let w = joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]);
             (0.5 * plate.times(j.col(i)) + self.m_bc * w).to_array()
         }));
-        let half = jt * v;
-        let m = half
-            + half.transpose()
+        let half = j.transpose() * v;
+        half + half.transpose()
             + linalg::diag(DVec4::from_array(
                 tangents.map(|t| self.rotor_inertia + self.m_bb * t.length_squared()),
-            ));
+            ))
+    }
+
+    /// q(θ, θ̇) − Q_g(θ): the velocity-product and gravity terms.
+    #[inline]
+    fn bias(&self, motion: &MotionKinematics<'_>) -> DVec4 {
+        let cfg = motion.configuration;
+        let g = DVec3::new(0.0, 0.0, -self.gravity);
+        let masses = self.joint_masses(&cfg.leg_joint);
         // Bias acceleration of D_k (θ̈ = 0): T_k·J̇θ̇ − α̇²r_k.
         let alpha_dot = motion.twist.w;
         let joint_acc = cfg
@@ -207,7 +220,7 @@ impl Plant {
             let lever = (0.5 * self.arm_mass + self.end_weight) * elbow_gravity;
             joint_bias[i] -= lever * tangent.dot(g);
         }
-        (m, joint_bias + jt * w)
+        joint_bias + motion.transpose_map(w)
     }
 
     /// Motor friction torque opposing θ̇: viscous plus tanh-smoothed Coulomb.
@@ -230,10 +243,32 @@ impl Plant {
         torque: DVec4,
         external_wrench: DVec4,
     ) -> Result<DVec4, PlantError> {
-        let (m, bias) = self.mass_matrix_and_bias(motion);
-        let rhs = torque - bias - self.friction_torque(motion.theta_dot)
+        let mass = self.factored_mass_matrix(motion.configuration, &motion.jacobian)?;
+        Ok(self.acceleration(motion, &mass, torque, external_wrench))
+    }
+
+    /// M(θ) factored, for every θ̈ at this configuration.
+    #[inline]
+    pub(crate) fn factored_mass_matrix(
+        &self,
+        cfg: &Configuration,
+        j: &DMat4,
+    ) -> Result<Cholesky, PlantError> {
+        Cholesky::factor(&self.mass_matrix(cfg, j)).ok_or(PlantError::SingularMassMatrix)
+    }
+
+    /// [`Self::forward_dynamics`] with M(θ) of `motion`'s configuration already factored.
+    #[inline]
+    pub(crate) fn acceleration(
+        &self,
+        motion: &MotionKinematics<'_>,
+        mass: &Cholesky,
+        torque: DVec4,
+        external_wrench: DVec4,
+    ) -> DVec4 {
+        let rhs = torque - self.bias(motion) - self.friction_torque(motion.theta_dot)
             + motion.transpose_map(external_wrench);
-        linalg::solve_spd(&m, rhs).ok_or(PlantError::SingularMassMatrix)
+        mass.solve(rhs)
     }
 
     /// Torques that hold or move the robot with θ̈ (inverse dynamics of the plant).

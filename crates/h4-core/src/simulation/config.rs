@@ -47,7 +47,7 @@ impl Default for SimConfig {
             gains: Gains::PAPER,
             saturation: true,
             plant_step: PlantStep::Auto,
-            integrator: Integrator::Rk4,
+            integrator: Integrator::Rkn4,
             plant: PlantOptions::default(),
             working_mode: WorkingMode::ELBOW_OUT,
             computation_delay: false,
@@ -63,8 +63,8 @@ impl SimConfig {
     /// Longest automatic step (s): the paper's four runs agree with a 25 µs reference to within
     /// 0.02 % at this step (BENCHMARKS.md).
     pub const MAX_AUTO_STEP_S: f64 = 1e-3;
-    /// |h·λ| kept below this on the fastest decay rate λ; explicit RK4 is stable to 2.78 on the
-    /// negative real axis, semi-implicit Euler to 2.
+    /// |h·λ| kept below this on the fastest decay rate λ; explicit RK4 (and RKN4 on the
+    /// damping) is stable to 2.78 on the negative real axis, semi-implicit Euler to 2.
     const STABILITY_FACTOR: f64 = 1.5;
     /// ΔT/h within this of a whole number counts as whole.
     const DIVISOR_TOLERANCE: f64 = 1e-6;
@@ -90,7 +90,8 @@ impl SimConfig {
         }
         let rate = damping / (i.motor_inertia_kgm2 + i.arm_inertia_kgm2);
         let factor = match self.integrator {
-            Integrator::Rk4 => Self::STABILITY_FACTOR,
+            // RKN4's velocity stages are RK4's, so the drive's damping sees RK4.
+            Integrator::Rkn4 | Integrator::Rk4 => Self::STABILITY_FACTOR,
             Integrator::SemiImplicitEuler => Self::STABILITY_FACTOR * 2.0 / 2.78,
         };
         factor / rate
