@@ -155,7 +155,7 @@ impl Plant {
     }
 
     /// M(θ), from the configuration and its J alone.
-    #[inline]
+    #[inline(always)]
     fn mass_matrix(&self, cfg: &Configuration, j: &DMat4) -> DMat4 {
         let masses = self.joint_masses(&cfg.leg_joint);
         let plate = PlateMass::new(
@@ -173,7 +173,9 @@ impl Plant {
             let w = joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]);
             (0.5 * plate.times(j.col(i)) + self.m_bc * w).to_array()
         }));
-        let half = j.transpose() * v;
+        // Jᵀ·V column by column: glam's matrix product is not always inlined here.
+        let jt = j.transpose();
+        let half = DMat4::from_cols(jt * v.x_axis, jt * v.y_axis, jt * v.z_axis, jt * v.w_axis);
         half + half.transpose()
             + linalg::diag(DVec4::from_array(
                 tangents.map(|t| self.rotor_inertia + self.m_bb * t.length_squared()),
@@ -181,7 +183,7 @@ impl Plant {
     }
 
     /// q(θ, θ̇) − Q_g(θ): the velocity-product and gravity terms.
-    #[inline]
+    #[inline(always)]
     fn bias(&self, motion: &MotionKinematics<'_>) -> DVec4 {
         let cfg = motion.configuration;
         let g = DVec3::new(0.0, 0.0, -self.gravity);
@@ -258,7 +260,7 @@ impl Plant {
     }
 
     /// [`Self::forward_dynamics`] with M(θ) of `motion`'s configuration already factored.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn acceleration(
         &self,
         motion: &MotionKinematics<'_>,

@@ -284,6 +284,7 @@ impl Configuration {
 
     /// The velocity-product term c of the differentiated closure, A·Ẍ = B·θ̈ + c:
     /// c_i = θ̇_i² s_i·∂²B_i/∂θ_i² + α̇² s_i·r_k − |Ċ_i − Ḃ_i|².
+    #[inline]
     pub fn acceleration_bias(&self, theta_dot: DVec4, twist: DVec4) -> DVec4 {
         let alpha_dot = twist.w;
         // Ċ_i = Ḋ_k: C_i sits at a fixed offset from the joint D_k its leg hangs on.
