@@ -87,26 +87,57 @@ impl Series {
         }
         let width = (to_x - from_x) / columns as f64;
         let mut out = Vec::with_capacity(2 * columns + 2);
-        let column = |chunk: &[PlotPoint], out: &mut Vec<PlotPoint>| {
-            let lowest = chunk.iter().min_by(|a, b| a.y.total_cmp(&b.y));
-            let highest = chunk.iter().max_by(|a, b| a.y.total_cmp(&b.y));
-            if let (Some(lo), Some(hi)) = (lowest, highest) {
-                let (first, second) = if lo.x <= hi.x { (lo, hi) } else { (hi, lo) };
-                out.push(*first);
-                if second.x != first.x {
-                    out.push(*second);
-                }
+        let mut column = ColumnExtremes::starting_at(points[0], from_x, width);
+        for &point in &points[1..] {
+            if point.x < column.edge {
+                column.add(point);
+            } else {
+                column.push_into(&mut out);
+                column = ColumnExtremes::starting_at(point, from_x, width);
             }
-        };
-        let mut start = 0;
-        while start < points.len() {
-            let k = ((points[start].x - from_x) / width).floor();
-            let edge = from_x + (k + 1.0) * width;
-            let len = points[start..].partition_point(|p| p.x < edge).max(1);
-            column(&points[start..start + len], &mut out);
-            start += len;
         }
+        column.push_into(&mut out);
         out
+    }
+}
+
+/// The lowest and highest point of one column of [`Series::decimated`] so far (the first of
+/// equal lows, the last of equal highs), in one pass over the column's points.
+struct ColumnExtremes {
+    lowest: PlotPoint,
+    highest: PlotPoint,
+    /// Where the next column starts (x).
+    edge: f64,
+}
+
+impl ColumnExtremes {
+    /// The column of `first`, among columns of `width` from `from_x`.
+    fn starting_at(first: PlotPoint, from_x: f64, width: f64) -> Self {
+        let k = ((first.x - from_x) / width).floor();
+        Self {
+            lowest: first,
+            highest: first,
+            edge: from_x + (k + 1.0) * width,
+        }
+    }
+
+    fn add(&mut self, point: PlotPoint) {
+        if point.y.total_cmp(&self.lowest.y).is_lt() {
+            self.lowest = point;
+        }
+        if point.y.total_cmp(&self.highest.y).is_ge() {
+            self.highest = point;
+        }
+    }
+
+    /// The two extremes in time order (one when they are the same point).
+    fn push_into(&self, out: &mut Vec<PlotPoint>) {
+        let (lo, hi) = (self.lowest, self.highest);
+        let (first, second) = if lo.x <= hi.x { (lo, hi) } else { (hi, lo) };
+        out.push(first);
+        if second.x != first.x {
+            out.push(second);
+        }
     }
 }
 
@@ -335,6 +366,74 @@ mod tests {
         let late = series(&|x| if x < 0.5 { 0.0 } else { x.sin() });
         assert!(late.coincides_with(&sine, 0.5));
         assert!(!late.coincides_with(&sine, 0.0));
+    }
+
+    /// The decimation as first written, column by column (a binary search for each column's
+    /// end, then its lowest and highest point): the one-pass version must give the same points.
+    fn decimated_by_columns(s: &Series, from_x: f64, to_x: f64, columns: usize) -> Vec<PlotPoint> {
+        let points = s.since(from_x);
+        if points.len() <= 2 * columns || to_x <= from_x {
+            return points.to_vec();
+        }
+        let width = (to_x - from_x) / columns as f64;
+        let mut out = Vec::new();
+        let mut start = 0;
+        while start < points.len() {
+            let k = ((points[start].x - from_x) / width).floor();
+            let edge = from_x + (k + 1.0) * width;
+            let len = points[start..].partition_point(|p| p.x < edge).max(1);
+            let chunk = &points[start..start + len];
+            let lo = chunk.iter().min_by(|a, b| a.y.total_cmp(&b.y)).unwrap();
+            let hi = chunk.iter().max_by(|a, b| a.y.total_cmp(&b.y)).unwrap();
+            let (first, second) = if lo.x <= hi.x { (lo, hi) } else { (hi, lo) };
+            out.push(*first);
+            if second.x != first.x {
+                out.push(*second);
+            }
+            start += len;
+        }
+        out
+    }
+
+    /// Noisy, stepped and flat stretches (ties for the extremes), over windows that start
+    /// between samples and columns that split samples unevenly.
+    #[test]
+    fn one_pass_decimation_is_the_column_by_column_one() {
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut s = Series::default();
+        for k in 0..5000 {
+            let t = f64::from(k) * 2e-3;
+            let y = match k / 1000 {
+                0 => next() - 0.5,
+                1 => (next() * 4.0).floor(),
+                2 => 0.25,
+                _ => (t * 7.0).sin() + 0.01 * next(),
+            };
+            s.push(t, y, 10_000);
+        }
+        for (from, to, columns) in [
+            (0.0, 10.0, 600),
+            (0.0013, 10.0, 337),
+            (3.1, 9.7, 1000),
+            (7.5, 10.0, 97),
+        ] {
+            let one_pass = s.decimated(from, to, columns);
+            assert!(
+                one_pass.len() < s.since(from).len(),
+                "{from} {columns}: not decimated"
+            );
+            assert_eq!(
+                one_pass,
+                decimated_by_columns(&s, from, to, columns),
+                "{from} {to} {columns}"
+            );
+        }
     }
 
     #[test]
