@@ -164,10 +164,10 @@ async function playing(browser, base, label, hash = '', screenshotTo = null) {
   const shot = join(SHOTS, `measure-${tag}.png`);
   await s.page.screenshot({ path: shot });
   if (screenshotTo) copyFileSync(shot, screenshotTo);
-  const cdp = await s.context.newCDPSession(s.page); // for a 2× crop of the status bar
+  const cdp = await s.context.newCDPSession(s.page); // a 2× crop of the status bar's right end
   for (let i = 1; i <= 3; i++) {
     const { data } = await cdp.send('Page.captureScreenshot', { format: 'png',
-      clip: { x: 0, y: VIEWPORT.height - 24, width: 900, height: 24, scale: 2 } });
+      clip: { x: VIEWPORT.width - 320, y: VIEWPORT.height - 24, width: 320, height: 24, scale: 2 } });
     writeFileSync(join(SHOTS, `measure-${tag}-status-${i}.png`), Buffer.from(data, 'base64'));
     await sleep(1000);
   }
