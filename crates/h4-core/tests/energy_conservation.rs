@@ -19,7 +19,7 @@ fn energy(robot: &Robot, plant: &Plant, s: &PlantState) -> f64 {
 }
 
 /// Largest |E(t) − E(0)| over `steps` steps of 0.1 ms, relative to the energy in motion.
-fn drift(gravity_m_s2: f64, theta_dot: DVec4, steps: usize) -> f64 {
+fn drift(integrator: Integrator, gravity_m_s2: f64, theta_dot: DVec4, steps: usize) -> f64 {
     let mut params = Params::default();
     params.inertia.gravity_m_s2 = gravity_m_s2;
     let robot = Robot::new(params.clone()).unwrap();
@@ -47,10 +47,8 @@ fn drift(gravity_m_s2: f64, theta_dot: DVec4, steps: usize) -> f64 {
     let mut worst: f64 = 0.0;
     let mut peak_kinetic = kinetic(&state);
     for _ in 0..steps {
-        state = integrate_step(&robot, &plant, &state, 1e-4, Integrator::Rk4, |_, _| {
-            DVec4::ZERO
-        })
-        .unwrap();
+        state =
+            integrate_step(&robot, &plant, &state, 1e-4, integrator, |_, _| DVec4::ZERO).unwrap();
         worst = worst.max((energy(&robot, &plant, &state) - e0).abs());
         peak_kinetic = peak_kinetic.max(kinetic(&state));
     }
@@ -63,13 +61,17 @@ fn energy_is_conserved_over_one_second_without_gravity() {
     // A drift in x, a slow turn and a sink in z: the plate coasts through the workspace.
     let (x, a, z) = (0.1, 0.02, 0.05);
     let rates = DVec4::new(x + a + z, x - a + z, -x + a + z, -x - a + z);
-    let d = drift(0.0, rates, 10_000);
-    assert!(d < 1e-8, "relative drift {d:e}");
+    for integrator in [Integrator::Rkn4, Integrator::Rk4] {
+        let d = drift(integrator, 0.0, rates, 10_000);
+        assert!(d < 1e-8, "{integrator:?}: relative drift {d:e}");
+    }
 }
 
 #[test]
 fn energy_is_conserved_falling_under_gravity() {
     // Released from rest, the unpowered robot falls; 0.25 s keeps it clear of full extension.
-    let d = drift(9.81, DVec4::ZERO, 2_500);
-    assert!(d < 1e-8, "relative drift {d:e}");
+    for integrator in [Integrator::Rkn4, Integrator::Rk4] {
+        let d = drift(integrator, 9.81, DVec4::ZERO, 2_500);
+        assert!(d < 1e-8, "{integrator:?}: relative drift {d:e}");
+    }
 }

@@ -113,7 +113,9 @@ fn step_halving(config: SimConfig, cycle_time_s: f64) -> ([f64; 3], [f64; 2]) {
 /// weights 1-3-1-1), 8.7–9.3× (last stage from a2), 14.6 then 11.6× (third stage placed at
 /// θ̇0), 2.3–3.0× (torque held over the step); a controller sample firing a step late left the
 /// error flat (1.0×). The error at 125 µs, 9e-11 rad, also bounds that of the default 100 µs
-/// step, far below the tracking error of 0.55 mrad.
+/// step, far below the tracking error of 0.55 mrad. The servo rules this error, and the two
+/// schemes share their velocity stages, so it cannot tell them apart; their position stages are
+/// tested on a free swing (`integrator.rs`).
 #[test]
 fn rk4_and_rkn4_converge_at_fourth_order_on_the_adept_cycle() {
     assert_eq!(SimConfig::default().integrator, Integrator::Rkn4);
@@ -153,15 +155,27 @@ fn rk4_and_rkn4_converge_at_fourth_order_on_the_adept_cycle() {
 }
 
 /// The fast cycle (0.49 s) with the torque limit on: the servo clips inside plant steps, a
-/// kink RK4 steps over, so the observed order drops (ratios 8.6× and 4.2×) but the error at
-/// 125 µs stays near 1e-7 rad. Catches a torque law evaluated once per step instead of at every
-/// stage (4e-5 rad at 125 µs).
+/// kink both fourth-order schemes step over, so the observed order drops (RK4: ratios 8.6× and
+/// 4.2×; RKN4 alike) but the error at 125 µs stays near 1e-7 rad. Catches a torque law evaluated
+/// once per step instead of at every stage (4e-5 rad at 125 µs).
 #[test]
-fn rk4_stays_accurate_when_the_servo_clips() {
-    let config = SimConfig::default();
-    assert!(config.saturation);
-    let (errors, ratios) = step_halving(config, 0.49);
-    eprintln!("RK4 with clipping: errors {errors:?} rad, ratios {ratios:.2?}");
-    assert!(errors[2] < 1e-6, "RK4 error at 125 µs: {:e} rad", errors[2]);
-    assert!(ratios.iter().all(|r| *r > 2.5), "ratios {ratios:?}");
+fn fourth_order_schemes_stay_accurate_when_the_servo_clips() {
+    assert!(SimConfig::default().saturation);
+    for integrator in [Integrator::Rkn4, Integrator::Rk4] {
+        let config = SimConfig {
+            integrator,
+            ..SimConfig::default()
+        };
+        let (errors, ratios) = step_halving(config, 0.49);
+        eprintln!("{integrator:?} with clipping: errors {errors:?} rad, ratios {ratios:.2?}");
+        assert!(
+            errors[2] < 1e-6,
+            "{integrator:?} error at 125 µs: {:e} rad",
+            errors[2]
+        );
+        assert!(
+            ratios.iter().all(|r| *r > 2.5),
+            "{integrator:?} ratios {ratios:?}"
+        );
+    }
 }

@@ -23,25 +23,17 @@ impl<'a> MotionKinematics<'a> {
         theta_dot: DVec4,
     ) -> Result<Self, SingularityError> {
         let a_inverse = configuration.a_inverse()?;
-        Ok(Self::from_inverse(configuration, a_inverse, theta_dot))
-    }
-
-    /// [`Self::new`] from A⁻¹ already at hand: the singularity checked once for J and J̇θ̇, and
-    /// nothing for a hot caller to copy out of a `Result`.
-    pub(crate) fn from_inverse(
-        configuration: &'a Configuration,
-        a_inverse: &DMat4,
-        theta_dot: DVec4,
-    ) -> Self {
-        Self::from_jacobian(
+        let jacobian = configuration.jacobian_from(a_inverse);
+        Ok(Self::from_jacobian(
             configuration,
             a_inverse,
-            configuration.jacobian_from(a_inverse),
+            jacobian,
             theta_dot,
-        )
+        ))
     }
 
-    /// [`Self::from_inverse`] with J = A⁻¹B also at hand: stages at one configuration share it.
+    /// [`Self::new`] from A⁻¹ and J = A⁻¹B already at hand: the singularity checked once, and
+    /// stages at one configuration share them.
     #[inline]
     pub(crate) fn from_jacobian(
         configuration: &'a Configuration,

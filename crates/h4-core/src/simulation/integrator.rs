@@ -20,11 +20,12 @@ pub struct PlantState {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
-    /// Runge–Kutta–Nyström of 4th order for θ̈ = f(θ, θ̇) (Nyström's method for second-order
-    /// equations that depend on the velocity, as in Kreyszig's *Advanced Engineering
-    /// Mathematics*, §21.3): its second and third stages share one position, so one
-    /// configuration and one mass matrix serve both; three per step instead of RK4's four
-    /// (default). On the drive's damping it is RK4: its velocity stages are RK4's.
+    /// The default: Runge–Kutta–Nyström of 4th order for θ̈ = f(θ, θ̇) (Nyström's method for
+    /// second-order equations that depend on the velocity, as in Kreyszig's *Advanced
+    /// Engineering Mathematics*, §21.3). Its second and third stages share one position, so one
+    /// configuration and one factored mass matrix serve both: a step builds two stage
+    /// configurations and three mass matrices, RK4 three and four. On the drive's damping it is
+    /// RK4: its velocity stages are RK4's.
     #[default]
     Rkn4,
     /// Classical 4th-order Runge–Kutta on (θ, X, θ̇).
@@ -164,8 +165,8 @@ struct Stepping<'a> {
 
 impl Stepping<'_> {
     /// A stage's configuration at (θ, X): its arms and joint offsets turned from the stage
-    /// before. The schemes integrate X with θ (Ẋ = J(θ, X)·θ̇), and the closure is invariant
-    /// under that flow, so a stage's (θ, X) leaves it only by the method's truncation error and
+    /// before. The schemes integrate X with θ (RK4 through Ẋ = J(θ, X)·θ̇, RKN4 through
+    /// Ẍ = Jθ̈ + J̇θ̇), and the closure is invariant under that flow, so a stage's (θ, X) leaves it only by the method's truncation error and
     /// needs no forward kinematics. The step's end is closed again.
     #[inline]
     fn stage(&self, theta: DVec4, x: DVec4, nearby: &Configuration) -> Configuration {
