@@ -253,21 +253,14 @@ fn the_runs_table_keeps_one_row_per_setting_and_loads_one_back() {
     h.run_steps(1);
     h.get_by_label("Play").click();
     // Two cycles at Kd = 2.5 (one row), then Kd = 1.0 (a second row).
-    let mut frames = 0;
-    while h.state().sim_time_s() < 1.75 && frames < 600 {
-        h.run_steps(5);
-        frames += 5;
-    }
+    support::run_until_simulated(&mut h, 1.75);
     h.get_by_label("Kd (no unit)").click();
     h.run_steps(2);
     h.get_by_label("Kd (no unit)").type_text("1");
     h.key_press(Key::Enter);
     h.run_steps(2);
     let t_changed = h.state().sim_time_s();
-    while h.state().sim_time_s() < t_changed + 1.0 && frames < 1200 {
-        h.run_steps(5);
-        frames += 5;
-    }
+    support::run_until_simulated(&mut h, t_changed + 1.0);
     h.get_by_label("Runs…").click();
     h.run_steps(6);
     h.get_by_label("#1");

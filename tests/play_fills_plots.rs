@@ -50,11 +50,7 @@ fn the_legend_says_which_curves_coincide() {
         let mut h = support::harness(H4App::headless(settings));
         h.run_steps(2);
         h.get_by_label("Play").click();
-        let mut frames = 0;
-        while h.state().sim_time_s() < 0.5 && frames < 600 {
-            h.run_steps(5);
-            frames += 5;
-        }
+        support::run_until_simulated(&mut h, 0.5);
         h.query_all_by_label_contains("e1 = ").count()
     };
     assert!(

@@ -23,12 +23,7 @@ fn core_theta_at(t_s: f64) -> glam::DVec4 {
 /// Presses Play and runs frames (0.25 s of wall time each here) until `t_s` is simulated.
 fn play_until(h: &mut egui_kittest::Harness<'static, H4App>, t_s: f64) {
     h.get_by_label("Play").click();
-    let mut frames = 0;
-    while h.state().sim_time_s() < t_s {
-        h.run_steps(1);
-        frames += 1;
-        assert!(frames < 10_000, "stuck at t = {}", h.state().sim_time_s());
-    }
+    support::run_until_simulated(h, t_s);
 }
 
 #[test]

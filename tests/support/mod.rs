@@ -17,3 +17,14 @@ pub fn harness(app: H4App) -> Harness<'static, H4App> {
             app,
         )
 }
+
+/// Runs frames until `t_s` has been simulated (the run must be playing).
+#[allow(dead_code)] // not every test binary plays a run
+pub fn run_until_simulated(h: &mut Harness<'static, H4App>, t_s: f64) {
+    let mut frames = 0;
+    while h.state().sim_time_s() < t_s {
+        h.run_steps(1);
+        frames += 1;
+        assert!(frames < 10_000, "stuck at t = {}", h.state().sim_time_s());
+    }
+}

@@ -177,31 +177,37 @@ impl Stepping<'_> {
 
 /// One step from the closed configuration `configuration` of `state`, X not closed, handed to
 /// `finish` with `configuration` to write the closed end into (the step's 1 kB configurations
-/// stay where they are built).
+/// stay where they are built). Every scheme starts from the rates at the step's start.
 fn unclosed_end<R>(
-    stepping: &Stepping<'_>,
-    state: &PlantState,
-    configuration: &mut Configuration,
-    torque: impl FnMut(DVec4, DVec4) -> DVec4,
-    finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
-) -> Result<R, StepFailure> {
-    match stepping.integrator {
-        Integrator::SemiImplicitEuler => euler_end(stepping, state, configuration, torque, finish),
-        Integrator::Rk4 => rk4_end(stepping, state, configuration, torque, finish),
-        Integrator::Rkn4 => rkn4_end(stepping, state, configuration, torque, finish),
-    }
-}
-
-/// Semi-implicit Euler: θ̇ first, then θ and X with it.
-fn euler_end<R>(
     stepping: &Stepping<'_>,
     state: &PlantState,
     configuration: &mut Configuration,
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
     finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
 ) -> Result<R, StepFailure> {
+    let first = rates_at(stepping.plant, configuration, state.theta_dot, &mut torque)?;
+    let start = StepStart { state, first };
+    match stepping.integrator {
+        Integrator::SemiImplicitEuler => euler_end(stepping, &start, configuration, finish),
+        Integrator::Rk4 => rk4_end(stepping, &start, configuration, torque, finish),
+        Integrator::Rkn4 => rkn4_end(stepping, &start, configuration, torque, finish),
+    }
+}
+
+/// A step's start: the state and the rates at its closed configuration.
+struct StepStart<'a> {
+    state: &'a PlantState,
+    first: StageRates,
+}
+
+/// Semi-implicit Euler: θ̇ first, then θ and X with it.
+fn euler_end<R>(
+    stepping: &Stepping<'_>,
+    &StepStart { state, first }: &StepStart<'_>,
+    configuration: &mut Configuration,
+    finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
+) -> Result<R, StepFailure> {
     let (h, start) = (stepping.dt_s, *configuration);
-    let first = rates_at(stepping.plant, &start, state.theta_dot, &mut torque)?;
     let w = state.theta_dot + first.theta_ddot * h;
     let end = Unclosed {
         theta: state.theta + w * h,
@@ -215,7 +221,7 @@ fn euler_end<R>(
 /// Classical RK4 on (θ, X, θ̇) with Ẋ = J(θ, X)·θ̇.
 fn rk4_end<R>(
     stepping: &Stepping<'_>,
-    state: &PlantState,
+    &StepStart { state, first }: &StepStart<'_>,
     configuration: &mut Configuration,
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
     finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
@@ -224,8 +230,7 @@ fn rk4_end<R>(
     let (h, h2) = (stepping.dt_s, 0.5 * stepping.dt_s);
     let start = &*configuration;
     let (q0, w0, x0) = (state.theta, state.theta_dot, start.pose.to_vec4());
-    let r1 = rates_at(plant, start, w0, &mut torque)?;
-    let (a1, x1) = (r1.theta_ddot, r1.twist);
+    let (a1, x1) = (first.theta_ddot, first.twist);
     let w2 = w0 + a1 * h2;
     let c2 = stepping.stage(q0 + w0 * h2, x0 + x1 * h2, start);
     let StageRates {
@@ -262,7 +267,7 @@ fn rk4_end<R>(
 /// Then θ₁ = θ + h·θ̇ + h²/6·(θ̈₁ + θ̈₂ + θ̈₃), θ̇₁ = θ̇ + h/6·(θ̈₁ + 2θ̈₂ + 2θ̈₃ + θ̈₄), X₁ as θ₁.
 fn rkn4_end<R>(
     stepping: &Stepping<'_>,
-    state: &PlantState,
+    &StepStart { state, first }: &StepStart<'_>,
     configuration: &mut Configuration,
     mut torque: impl FnMut(DVec4, DVec4) -> DVec4,
     finish: impl FnOnce(Unclosed<'_>, &mut Configuration) -> Result<R, StepFailure>,
@@ -272,8 +277,7 @@ fn rkn4_end<R>(
     let (h2, hh2, hh6, hh8) = (0.5 * h, 0.5 * h * h, h * h / 6.0, 0.125 * h * h);
     let start = &*configuration;
     let (q0, w0, x0) = (state.theta, state.theta_dot, start.pose.to_vec4());
-    let r1 = rates_at(plant, start, w0, &mut torque)?;
-    let (a1, v0, xa1) = (r1.theta_ddot, r1.twist, r1.twist_rate);
+    let (a1, v0, xa1) = (first.theta_ddot, first.twist, first.twist_rate);
     let c23 = stepping.stage(q0 + w0 * h2 + a1 * hh8, x0 + v0 * h2 + xa1 * hh8, start);
     let middle = ConfigurationTerms::new(plant, &c23)?;
     let r2 = middle.rates(plant, w0 + a1 * h2, &mut torque);
