@@ -4,21 +4,19 @@
 #   bash scripts/check.sh            # all steps
 #   bash scripts/check.sh fmt clippy # only the named steps (after installing the tools)
 #
-# Steps: tools (scripts/install-tools.sh), fmt, clippy-wasm (h4-core and the app for wasm32),
-# test (clippy on every native target while they are compiled for the tests, then the tests),
-# doc, web (trunk build into dist/), e2e (headless Chromium on dist/: the app, then offline use
-# under a subpath). `clippy` (native lints alone, without the tests) can be named too. It stops
-# at the first failing step, names it, and prints the time of each step. All cargo steps share
-# one target dir (target/, or $CARGO_TARGET_DIR).
+# Steps: tools (scripts/install-tools.sh), fmt, clippy (native, all targets), clippy-wasm
+# (h4-core and the app for wasm32), test, doc, web (trunk build into dist/), e2e (headless
+# Chromium on dist/: the app, then offline use under a subpath). It stops at the first failing
+# step, names it, and prints the time of each step. All cargo steps share one target dir
+# (target/, or $CARGO_TARGET_DIR).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$H4_REPO"
 
-ALL_STEPS=(tools fmt clippy-wasm test doc web e2e)
-OTHER_STEPS=(clippy)
+ALL_STEPS=(tools fmt clippy clippy-wasm test doc web e2e)
 if [ $# -gt 0 ]; then
   for s in "$@"; do
-    [[ " ${ALL_STEPS[*]} ${OTHER_STEPS[*]} " == *" $s "* ]] || { echo "check.sh: unknown step '$s' (steps: ${ALL_STEPS[*]} ${OTHER_STEPS[*]})" >&2; exit 2; }
+    [[ " ${ALL_STEPS[*]} " == *" $s "* ]] || { echo "check.sh: unknown step '$s' (steps: ${ALL_STEPS[*]})" >&2; exit 2; }
   done
   STEPS=(tools "$@")
 else
@@ -29,35 +27,7 @@ timings=()
 t_all=$(date +%s)
 # Output of the test steps, to add up their counts into the closing `N passed, N failed` line.
 results_log="$(mktemp)"
-# The cargo-installed tools (trunk, wasm-bindgen-cli) are built in the background from the tools
-# step on: only web needs them, and a fresh machine compiles them for minutes while the cargo
-# steps before web leave a core idle at times. Their output, once done: $cargo_tools_log.
-cargo_tools_log="$(mktemp)"
-cargo_tools_pid=""
-on_exit() {
-  if [ -n "$cargo_tools_pid" ]; then
-    echo "check.sh: waiting for the tool install (trunk, wasm-bindgen-cli) to finish" >&2
-    wait "$cargo_tools_pid" || true
-  fi
-  rm -f "$results_log" "$cargo_tools_log"
-}
-trap on_exit EXIT
-start_cargo_tools() {
-  bash scripts/install-tools.sh --part cargo >"$cargo_tools_log" 2>&1 </dev/null &
-  cargo_tools_pid=$!
-}
-# Waits for the background tool install and shows its output; fails as it failed.
-wait_cargo_tools() {
-  [ -n "$cargo_tools_pid" ] || return 0
-  local rc=0 t0
-  t0=$(date +%s)
-  wait "$cargo_tools_pid" || rc=$?
-  cargo_tools_pid=""
-  sed 's/^/  | /' "$cargo_tools_log"
-  timings+=("(waited $(( $(date +%s) - t0 )) s for the background tool install)")
-  [ "$rc" -eq 0 ] || echo "check.sh: the tool install (trunk, wasm-bindgen-cli) failed (exit $rc)" >&2
-  return "$rc"
-}
+trap 'rm -f "$results_log"' EXIT
 summary() {
   echo
   echo "check.sh: step timings"
@@ -65,33 +35,20 @@ summary() {
   echo "  total: $(( $(date +%s) - t_all )) s"
 }
 
-# Cargo with clippy's driver compiling the workspace's crates (dependencies get plain rustc),
-# as `cargo clippy` runs it but with code generation: the lints of `cargo clippy -- -D warnings`
-# on the very compilation the tests need, so the native dependencies are compiled once, not
-# checked for clippy and then built again for the tests. CLIPPY_ARGS is how cargo-clippy hands
-# its arguments to the driver (separated by __CLIPPY_HACKERY__).
-with_clippy() {
-  RUSTC_WORKSPACE_WRAPPER="$(rustup which clippy-driver)" \
-    CLIPPY_ARGS="-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__" "$@"
-}
-
 step_cmd() {
   case "$1" in
-    tools) bash scripts/install-tools.sh --part system && start_cargo_tools ;;
+    tools) bash scripts/install-tools.sh ;;
     fmt) cargo fmt --all -- --check ;;
     clippy) cargo clippy --workspace --all-targets -- -D warnings ;;
     # lib and bin targets only: the dev-dependencies (egui_kittest) are native-only.
     clippy-wasm) cargo clippy -p h4-core -p h4-sim --target wasm32-unknown-unknown -- -D warnings ;;
-    # Every target clippy's own step would lint (lib, bins, tests, benches, examples); criterion's
-    # benches run once each in test mode. --all-targets leaves out the doc tests: run after.
-    test) with_clippy cargo test --workspace --all-targets 2>&1 | tee -a "$results_log" \
-      && cargo test --workspace --doc 2>&1 | tee -a "$results_log" ;;
+    test) cargo test --workspace 2>&1 | tee -a "$results_log" ;;
     doc) RUSTDOCFLAGS="${RUSTDOCFLAGS:-} -Dwarnings" cargo doc --workspace --no-deps ;;
     # Release and offline per Trunk.toml; said again here so a Trunk.toml change cannot make
     # CI download a tool.
-    web) wait_cargo_tools && trunk build --release --offline --skip-version-check ;;
+    web) trunk build --release --offline --skip-version-check ;;
     # The app in the browser, then offline use and updates under a subpath (service worker).
-    e2e) wait_cargo_tools && node tests/e2e/app.spec.mjs 2>&1 | tee -a "$results_log" \
+    e2e) node tests/e2e/app.spec.mjs 2>&1 | tee -a "$results_log" \
       && node tests/e2e/offline.mjs 2>&1 | tee -a "$results_log" ;;
   esac
 }

@@ -4,9 +4,6 @@
 #
 #   bash scripts/install-tools.sh               # everything
 #   bash scripts/install-tools.sh --no-browser  # skip Debian's chromium (enough to build and serve)
-#   bash scripts/install-tools.sh --part system # all but the two cargo-installed tools
-#   bash scripts/install-tools.sh --part cargo  # only those two: scripts/check.sh builds them
-#                                               # while it lints and tests, which need neither
 #
 # - rustup: the toolchain pinned in rust-toolchain.toml, its wasm32-unknown-unknown target,
 #   rustfmt and clippy;
@@ -23,20 +20,11 @@ cd "$H4_REPO"
 
 TRUNK_VERSION=0.21.14
 want_chromium=1
-part=all
-while [ $# -gt 0 ]; do
-  case "$1" in
+for arg in "$@"; do
+  case "$arg" in
     --no-browser) want_chromium=0 ;;
-    --part)
-      part="${2:-}"
-      case "$part" in
-        all | system | cargo) ;;
-        *) echo "install-tools: --part takes system, cargo or all" >&2; exit 2 ;;
-      esac
-      shift ;;
-    *) echo "install-tools: unknown option '$1' (options: --no-browser, --part system|cargo|all)" >&2; exit 2 ;;
+    *) echo "install-tools: unknown option '$arg' (options: --no-browser)" >&2; exit 2 ;;
   esac
-  shift
 done
 log() { echo "install-tools: $*"; }
 die() { echo "install-tools: ERROR: $*" >&2; exit 1; }
@@ -101,66 +89,64 @@ tool_install() {
     cargo install "$@"
 }
 
-# --- trunk and wasm-bindgen-cli (the latter at the version of the crate in Cargo.lock) -------
+# --- trunk --------------------------------------------------------------------------------
+have_trunk="$(trunk --version 2>/dev/null || true)"
+if [ "$have_trunk" != "trunk $TRUNK_VERSION" ]; then
+  log "installing trunk $TRUNK_VERSION (found: ${have_trunk:-none}); takes several minutes"
+  tool_install --locked trunk --version "$TRUNK_VERSION"
+  installed+=("trunk $TRUNK_VERSION")
+fi
+
+# --- wasm-bindgen-cli, same version as the wasm-bindgen crate in Cargo.lock ---------------
 WB_VERSION="$(awk '$0 == "name = \"wasm-bindgen\"" { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)"
 [ -n "$WB_VERSION" ] || die "no wasm-bindgen package in Cargo.lock"
-install_cargo_tools() {
-  local have_trunk have_wb
-  have_trunk="$(trunk --version 2>/dev/null || true)"
-  if [ "$have_trunk" != "trunk $TRUNK_VERSION" ]; then
-    log "installing trunk $TRUNK_VERSION (found: ${have_trunk:-none}); takes several minutes"
-    tool_install --locked trunk --version "$TRUNK_VERSION"
-    installed+=("trunk $TRUNK_VERSION")
-  fi
-  have_wb="$(wasm-bindgen --version 2>/dev/null || true)"
-  if [ "$have_wb" != "wasm-bindgen $WB_VERSION" ]; then
-    log "installing wasm-bindgen-cli $WB_VERSION (found: ${have_wb:-none}); takes a few minutes"
-    tool_install wasm-bindgen-cli --version "$WB_VERSION"
-    installed+=("wasm-bindgen-cli $WB_VERSION")
-  fi
-  [ "$(trunk --version)" = "trunk $TRUNK_VERSION" ] || die "trunk is not $TRUNK_VERSION"
-  [ "$(wasm-bindgen --version)" = "wasm-bindgen $WB_VERSION" ] || die "wasm-bindgen is not $WB_VERSION"
-  log "trunk $TRUNK_VERSION, wasm-bindgen $WB_VERSION"
-}
+have_wb="$(wasm-bindgen --version 2>/dev/null || true)"
+if [ "$have_wb" != "wasm-bindgen $WB_VERSION" ]; then
+  log "installing wasm-bindgen-cli $WB_VERSION (found: ${have_wb:-none}); takes a few minutes"
+  tool_install wasm-bindgen-cli --version "$WB_VERSION"
+  installed+=("wasm-bindgen-cli $WB_VERSION")
+fi
 
-# --- chromium (and node/npm if ever missing) from Debian; npm packages (playwright-core,
-# binaryen) --------------------------------------------------------------------------------
-install_system_packages() {
-  local need_chromium=0 pkgs=() stamp want wasm_opt browser
-  [ "$want_chromium" = 1 ] && [ ! -x /usr/bin/chromium ] && need_chromium=1
-  if [ "$need_chromium" = 1 ] || ! command -v node >/dev/null || ! command -v npm >/dev/null; then
-    [ "$need_chromium" = 1 ] && pkgs+=(chromium)
-    command -v node >/dev/null || pkgs+=(nodejs)
-    command -v npm >/dev/null || pkgs+=(npm)
-    log "installing Debian packages: ${pkgs[*]}"
-    as_root apt-get update -q
-    as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${pkgs[@]}" </dev/null
-    installed+=("${pkgs[@]}")
-  fi
-  # node_modules/.h4-stamp holds the checksum of package.json + package-lock.json it was
-  # installed from; reinstall when they change or node_modules is gone.
-  stamp="node_modules/.h4-stamp"
-  want="$(cat package.json package-lock.json | sha256sum | cut -d' ' -f1)"
-  if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
-    log "installing npm packages (npm ci)"
-    npm ci --no-audit --no-fund </dev/null
-    echo "$want" >"$stamp"
-    installed+=("npm packages")
-  fi
-  wasm_opt="$(wasm-opt --version 2>/dev/null || true)"
-  case "$wasm_opt" in
-    *"(version_132)"*) ;;
-    *) die "wasm-opt on PATH is '${wasm_opt:-missing}' ($(command -v wasm-opt || echo none)), want version_132 from node_modules/.bin" ;;
-  esac
-  node -e "import('playwright-core').catch(() => process.exit(1))" || die "playwright-core is not installed"
-  browser="$(/usr/bin/chromium --version 2>/dev/null | grep -i chromium || echo 'no chromium')"
-  log "$wasm_opt, $browser, node $(node --version)"
-}
+# --- chromium (and node/npm if ever missing) from Debian ------------------------------------
+need_chromium=0
+[ "$want_chromium" = 1 ] && [ ! -x /usr/bin/chromium ] && need_chromium=1
+if [ "$need_chromium" = 1 ] || ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  pkgs=()
+  [ "$need_chromium" = 1 ] && pkgs+=(chromium)
+  command -v node >/dev/null || pkgs+=(nodejs)
+  command -v npm >/dev/null || pkgs+=(npm)
+  log "installing Debian packages: ${pkgs[*]}"
+  as_root apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -q "${pkgs[@]}" </dev/null
+  installed+=("${pkgs[@]}")
+fi
 
-[ "$part" = cargo ] || install_system_packages
-[ "$part" = system ] || install_cargo_tools
+# --- npm packages (playwright-core, binaryen) ---------------------------------------------
+# node_modules/.h4-stamp holds the checksum of package.json + package-lock.json it was
+# installed from; reinstall when they change or node_modules is gone.
+stamp="node_modules/.h4-stamp"
+want="$(cat package.json package-lock.json | sha256sum | cut -d' ' -f1)"
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+  log "installing npm packages (npm ci)"
+  npm ci --no-audit --no-fund </dev/null
+  echo "$want" >"$stamp"
+  installed+=("npm packages")
+fi
+
+# --- verify -------------------------------------------------------------------------------
+wasm_opt="$(wasm-opt --version 2>/dev/null || true)"
+case "$wasm_opt" in
+  *"(version_132)"*) ;;
+  *) die "wasm-opt on PATH is '${wasm_opt:-missing}' ($(command -v wasm-opt || echo none)), want version_132 from node_modules/.bin" ;;
+esac
+[ "$(trunk --version)" = "trunk $TRUNK_VERSION" ] || die "trunk is not $TRUNK_VERSION"
+[ "$(wasm-bindgen --version)" = "wasm-bindgen $WB_VERSION" ] || die "wasm-bindgen is not $WB_VERSION"
+node -e "import('playwright-core').catch(() => process.exit(1))" || die "playwright-core is not installed"
+
+browser="$(/usr/bin/chromium --version 2>/dev/null | grep -i chromium || echo 'no chromium')"
+log "trunk $TRUNK_VERSION, wasm-bindgen $WB_VERSION, $wasm_opt, $browser, node $(node --version)"
 if [ ${#installed[@]} -eq 0 ]; then
-  log "everything was already installed ($part)"
+  log "everything was already installed"
 else
   log "installed: ${installed[*]}"
 fi
