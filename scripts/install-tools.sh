@@ -71,10 +71,11 @@ done
 
 # --- how the two cargo-installed tools are built --------------------------------------------
 # They are built once per machine and then run for seconds per build, so they are built for a
-# short build rather than for speed: opt-level 1, no LTO, 16 codegen units, no debug info
+# short build rather than for speed: opt-level 0, no LTO, 16 codegen units, no debug info
 # (trunk's own release profile asks for fat LTO and one codegen unit). Both build into one
-# target dir, so what they share is built once; it is removed afterwards. BENCHMARKS.md has the
-# times (and wasm-bindgen's run time on the app) for this and for cargo's defaults.
+# target dir, so what they share is built once; it is removed afterwards. Against opt-level 1
+# this takes 226 s instead of 465 and costs the web build about 2 s (wasm-bindgen's run on the
+# app, same output): BENCHMARKS.md.
 tools_target=""
 tool_install() {
   if [ -z "$tools_target" ]; then
@@ -82,7 +83,7 @@ tool_install() {
     trap 'rm -rf "$tools_target"' EXIT
   fi
   CARGO_TARGET_DIR="$tools_target" \
-    CARGO_PROFILE_RELEASE_OPT_LEVEL=1 \
+    CARGO_PROFILE_RELEASE_OPT_LEVEL=0 \
     CARGO_PROFILE_RELEASE_LTO=false \
     CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
     CARGO_PROFILE_RELEASE_DEBUG=false \
