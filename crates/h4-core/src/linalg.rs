@@ -1,6 +1,6 @@
 //! Small dense helpers for the 4×4 systems of the velocity model and the mass matrices.
 
-// Index loops mirror the textbook formulas (Jacobi rotations, Cholesky) one to one.
+// Index loops mirror the textbook formulas (Jacobi rotations) one to one.
 #![allow(clippy::needless_range_loop)]
 
 use glam::{DMat4, DVec4};
@@ -168,50 +168,57 @@ pub(crate) fn condition_number(m: &DMat4) -> f64 {
     }
 }
 
-/// The Cholesky factor of a 4×4 symmetric positive definite M = L·Lᵀ, written out (it runs
-/// at every plant stage): l_ij is L's entry below the diagonal, k_i = 1/l_ii. Factored once,
-/// it solves for every right-hand side at that M (two Nyström stages share one).
+/// The square-root-free Cholesky factorization M = L·D·Lᵀ of a 4×4 symmetric positive definite
+/// M, written out (it runs at every plant stage): L unit lower triangular, l_ij its entry
+/// below the diagonal, D diagonal with d_i > 0. Each pivot costs one division where
+/// Cholesky's L·Lᵀ costs a square root and a division, and the pivots are in series.
+/// Factored once, it solves for every right-hand side at that M (two Nyström stages share one).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Cholesky {
+pub(crate) struct Ldlt {
     /// l10, l20, l30, l21, l31, l32.
     lower: [f64; 6],
-    k: DVec4,
+    /// 1/d_i.
+    inverse_d: DVec4,
 }
 
-impl Cholesky {
-    /// L, or None if M is not positive definite.
+impl Ldlt {
+    /// L and D, or None if M is not positive definite (some d_i not positive, or not finite).
     #[inline]
     pub(crate) fn factor(m: &DMat4) -> Option<Self> {
         // Column-major, and M is symmetric: a[j][i] = a[i][j] = M_ij.
         let a = m.to_cols_array_2d();
-        let pivot = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d.sqrt());
-        let k0 = pivot(a[0][0])?;
-        let (l10, l20, l30) = (a[0][1] * k0, a[0][2] * k0, a[0][3] * k0);
-        let k1 = pivot(a[1][1] - l10 * l10)?;
-        let l21 = (a[1][2] - l20 * l10) * k1;
-        let l31 = (a[1][3] - l30 * l10) * k1;
-        let k2 = pivot(a[2][2] - l20 * l20 - l21 * l21)?;
-        let l32 = (a[2][3] - l30 * l20 - l31 * l21) * k2;
-        let k3 = pivot(a[3][3] - l30 * l30 - l31 * l31 - l32 * l32)?;
+        let inverse = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d);
+        // e_ij = l_ij·d_j: the entries of L·D, kept to spare multiplications.
+        let k0 = inverse(a[0][0])?;
+        let (e10, e20, e30) = (a[0][1], a[0][2], a[0][3]);
+        let (l10, l20, l30) = (e10 * k0, e20 * k0, e30 * k0);
+        let k1 = inverse(a[1][1] - l10 * e10)?;
+        let e21 = a[1][2] - l20 * e10;
+        let e31 = a[1][3] - l30 * e10;
+        let (l21, l31) = (e21 * k1, e31 * k1);
+        let k2 = inverse(a[2][2] - l20 * e20 - l21 * e21)?;
+        let e32 = a[2][3] - l30 * e20 - l31 * e21;
+        let l32 = e32 * k2;
+        let k3 = inverse(a[3][3] - l30 * e30 - l31 * e31 - l32 * e32)?;
         Some(Self {
             lower: [l10, l20, l30, l21, l31, l32],
-            k: DVec4::new(k0, k1, k2, k3),
+            inverse_d: DVec4::new(k0, k1, k2, k3),
         })
     }
 
-    /// x with M·x = b: L·y = b, then Lᵀ·x = y.
+    /// x with M·x = b: L·y = b, then Lᵀ·x = D⁻¹·y.
     #[inline]
     pub(crate) fn solve(&self, b: DVec4) -> DVec4 {
         let [l10, l20, l30, l21, l31, l32] = self.lower;
-        let [k0, k1, k2, k3] = self.k.to_array();
-        let y0 = b.x * k0;
-        let y1 = (b.y - l10 * y0) * k1;
-        let y2 = (b.z - l20 * y0 - l21 * y1) * k2;
-        let y3 = (b.w - l30 * y0 - l31 * y1 - l32 * y2) * k3;
-        let x3 = y3 * k3;
-        let x2 = (y2 - l32 * x3) * k2;
-        let x1 = (y1 - l21 * x2 - l31 * x3) * k1;
-        let x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3) * k0;
+        let y0 = b.x;
+        let y1 = b.y - l10 * y0;
+        let y2 = b.z - l20 * y0 - l21 * y1;
+        let y3 = b.w - l30 * y0 - l31 * y1 - l32 * y2;
+        let z = DVec4::new(y0, y1, y2, y3) * self.inverse_d;
+        let x3 = z.w;
+        let x2 = z.z - l32 * x3;
+        let x1 = z.y - l21 * x2 - l31 * x3;
+        let x0 = z.x - l10 * x1 - l20 * x2 - l30 * x3;
         DVec4::new(x0, x1, x2, x3)
     }
 }
@@ -244,15 +251,42 @@ mod tests {
             assert!((mat * v - *lambda * v).length() < 1e-12, "{lambda}");
         }
         let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
-        let x = Cholesky::factor(&m).unwrap().solve(b);
+        let x = Ldlt::factor(&m).unwrap().solve(b);
         assert!((m * x - b).length() < 1e-14);
-        assert!(Cholesky::factor(&(-m)).is_none());
+        assert!(Ldlt::factor(&(-m)).is_none());
         // Symmetric with a positive first pivot, indefinite further down: each pivot is checked.
         for k in 1..4 {
             let mut indefinite = m;
             indefinite.col_mut(k)[k] = -1.0;
-            assert!(Cholesky::factor(&indefinite).is_none(), "pivot {k}");
+            assert!(Ldlt::factor(&indefinite).is_none(), "pivot {k}");
         }
+    }
+
+    /// L·D·Lᵀ solves dense symmetric positive definite systems of mixed scales (like a mass
+    /// matrix, with its rotor inertias beside the plate's mass) to rounding, and refuses a
+    /// positive semi-definite one.
+    #[test]
+    fn ldlt_solves_dense_positive_definite_systems() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let g = DMat4::from_cols_array(&std::array::from_fn(|_| next()));
+            let scales = diag(DVec4::new(1.0, 0.1, 0.01, 1e-3));
+            let m = scales * (g.transpose() * g + DMat4::IDENTITY * 0.05) * scales;
+            let b = DVec4::new(next(), next(), next(), next());
+            let x = Ldlt::factor(&m).unwrap().solve(b);
+            let want = m.inverse() * b;
+            assert!((x - want).length() < 1e-9 * want.length(), "{x} vs {want}");
+            assert!((m * x - b).length() < 1e-12 * b.length().max(1.0));
+        }
+        let v = DVec4::new(1.0, -2.0, 0.5, 3.0);
+        let rank_one = DMat4::from_cols(v * v.x, v * v.y, v * v.z, v * v.w);
+        assert!(Ldlt::factor(&rank_one).is_none());
     }
 
     /// The cofactor inverse agrees with glam's on matrices with mixed scales, like A.

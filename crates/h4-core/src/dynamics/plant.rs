@@ -9,7 +9,7 @@ use glam::{DMat4, DVec3, DVec4};
 
 use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
 use crate::kinematics::Configuration;
-use crate::linalg::{self, Cholesky};
+use crate::linalg::{self, Ldlt};
 use crate::params::Params;
 
 /// How the rods' mass is represented.
@@ -255,8 +255,8 @@ impl Plant {
         &self,
         cfg: &Configuration,
         j: &DMat4,
-    ) -> Result<Cholesky, PlantError> {
-        Cholesky::factor(&self.mass_matrix(cfg, j)).ok_or(PlantError::SingularMassMatrix)
+    ) -> Result<Ldlt, PlantError> {
+        Ldlt::factor(&self.mass_matrix(cfg, j)).ok_or(PlantError::SingularMassMatrix)
     }
 
     /// [`Self::forward_dynamics`] with M(θ) of `motion`'s configuration already factored.
@@ -264,7 +264,7 @@ impl Plant {
     pub(crate) fn acceleration(
         &self,
         motion: &MotionKinematics<'_>,
-        mass: &Cholesky,
+        mass: &Ldlt,
         torque: DVec4,
         external_wrench: DVec4,
     ) -> DVec4 {

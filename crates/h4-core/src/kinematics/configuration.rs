@@ -249,8 +249,7 @@ impl Configuration {
         if ratio < NEAR_PARALLEL_RATIO {
             return Err(SingularityError::Parallel { ratio });
         }
-        let margins = self.serial_margins();
-        match (0..4).find(|&i| margins[i] < NEAR_SERIAL_MARGIN) {
+        match (0..4).find(|&i| self.serial_margin_below(i, NEAR_SERIAL_MARGIN)) {
             Some(i) => Err(SingularityError::Serial { leg: i + 1 }),
             None => Ok(()),
         }

@@ -12,6 +12,7 @@
 //! central bar sits below the rods' lower ends and is not checked.
 
 use core::ops::ControlFlow;
+use std::f64::consts::FRAC_PI_2;
 
 use glam::DVec3;
 
@@ -130,7 +131,17 @@ impl Robot {
                 })?;
             }
         }
+        // asin(|ŝ·y|) > max only if (s·y)² > sin²(max)·|s|²: the test on squares first, so
+        // the arcsine is taken for the rare leg near its limit only (the reach check asks this
+        // of hundreds of poses before every run). The factor keeps rounding from skipping one.
+        let sin_max = l.ball_joint_max_tilt_rad.clamp(0.0, FRAC_PI_2).sin();
+        let near_tilt = sin_max * sin_max * (1.0 - 1e-9);
         for leg in 0..4 {
+            let rod = cfg.rods[leg];
+            let along = rod.dot(self.legs()[leg].motor_axis);
+            if along * along <= near_tilt * rod.length_squared() {
+                continue;
+            }
             let tilt_rad = self.ball_joint_tilt_rad(cfg, leg);
             if tilt_rad > l.ball_joint_max_tilt_rad {
                 visit(LimitViolation::BallJointTilt {

@@ -60,6 +60,16 @@ impl Configuration {
         })
     }
 
+    /// Whether leg `leg`'s serial margin is below `threshold` (or not a number): the test of
+    /// [`Self::serial_margins`] on squares, B_ii² < threshold²·|∂B_i/∂θ_i|²·|s_i|², without its
+    /// two square roots and division (the simulator asks it of every step and every reference).
+    #[inline]
+    pub fn serial_margin_below(&self, leg: usize, threshold: f64) -> bool {
+        let scale = self.elbow_tangents[leg].length_squared() * self.rods[leg].length_squared();
+        let b = self.b[leg];
+        !(scale > 0.0 && b * b >= threshold * threshold * scale)
+    }
+
     /// A with its rotation column divided by d: [s_iᵀ, s_iᵀ(z_b × r_k)/d], all in metres.
     pub fn scaled_a(&self) -> DMat4 {
         let mut a = self.a;
@@ -76,5 +86,44 @@ impl Configuration {
             near_plate_roll: self.pose.position.y.abs() < PLATE_ROLL_BAND_M
                 && self.pose.alpha_rad.abs() < PLATE_ROLL_BAND_RAD,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::kinematics::{Robot, WorkingMode};
+    use crate::pose::PlatePose;
+    use crate::Params;
+    use glam::DVec3;
+
+    /// The test on squares says what the margins say, across the workspace out to its rim
+    /// (where margins fall towards 0) and for thresholds from the halt's to nearly 1.
+    #[test]
+    fn serial_margin_below_is_the_margin_compared() {
+        let robot = Robot::new(Params::default()).unwrap();
+        let (mut below, mut above) = (0, 0);
+        for ix in -12..=12 {
+            for iy in -12..=12 {
+                let position = DVec3::new(0.05 * f64::from(ix), 0.05 * f64::from(iy), -0.55);
+                let pose = PlatePose::new(position, 0.02 * f64::from(ix - iy));
+                let Ok(theta) = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT) else {
+                    continue;
+                };
+                let configuration = robot.configuration(theta, &pose);
+                let margins = configuration.serial_margins();
+                for threshold in [0.005, 0.02, 0.3, 0.7, 0.95] {
+                    for (leg, margin) in margins.into_iter().enumerate() {
+                        let is_below = configuration.serial_margin_below(leg, threshold);
+                        assert_eq!(is_below, margin < threshold, "{pose:?} leg {leg}");
+                        if is_below {
+                            below += 1;
+                        } else {
+                            above += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(below > 100 && above > 100, "{below} below, {above} above");
     }
 }

@@ -4,7 +4,7 @@ use glam::{DMat4, DVec4};
 
 use crate::dynamics::{MotionKinematics, Plant, PlantError};
 use crate::kinematics::{Configuration, FkError, FkSettings, Robot, SingularityError};
-use crate::linalg::Cholesky;
+use crate::linalg::Ldlt;
 use crate::pose::PlatePose;
 
 /// Plant state: motor angles and speeds, and the plate pose they close on.
@@ -63,7 +63,7 @@ struct ConfigurationTerms<'a> {
     configuration: &'a Configuration,
     a_inverse: &'a DMat4,
     jacobian: DMat4,
-    mass: Cholesky,
+    mass: Ldlt,
 }
 
 /// A stage's θ̈, its plate twist Ẋ = Jθ̇ and the plate's acceleration Ẍ = Jθ̈ + J̇θ̇.

@@ -469,7 +469,6 @@ fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Op
     }
     let limits = &params.limits;
     let error = r.joint_error();
-    let serial_margins = configuration.serial_margins();
     (0..4).find_map(|i| {
         let speed = r.theta_dot[i].abs();
         let angle = r.theta[i];
@@ -484,7 +483,7 @@ fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Op
                 speed_rad_s: speed,
                 factor: RUNAWAY_SPEED_FACTOR,
             })
-        } else if serial_margins[i] < HALT_SERIAL_MARGIN {
+        } else if configuration.serial_margin_below(i, HALT_SERIAL_MARGIN) {
             Some(HaltReason::SerialSingularity { leg: i + 1 })
         } else if angle < limits.arm_min_rad - STOP_OVERTRAVEL_RAD
             || angle > limits.arm_max_rad + STOP_OVERTRAVEL_RAD
