@@ -49,6 +49,18 @@ pub(crate) struct RowInverse {
 
 /// Inverts M = rows (Laplace expansion by 2×2 minors), sharing the minors with det M.
 pub(crate) fn invert_rows(rows: &[DVec4; 4]) -> RowInverse {
+    let (inverse, determinant) = cofactor_inverse(rows);
+    RowInverse {
+        inverse,
+        determinant,
+        hadamard_ratio: ratio_of_rows(rows, determinant),
+    }
+}
+
+/// M⁻¹ and det M for M = rows, by 2×2 minors of the top two rows and of the bottom two: a
+/// shallow expression tree (one division), where elimination runs its pivots in series.
+#[inline(always)]
+fn cofactor_inverse(rows: &[DVec4; 4]) -> (DMat4, f64) {
     let [r0, r1, r2, r3] = *rows;
     // 2×2 minors of the top two rows (s) and of the bottom two (c).
     let s0 = r0.x * r1.y - r1.x * r0.y;
@@ -90,11 +102,7 @@ pub(crate) fn invert_rows(rows: &[DVec4; 4]) -> RowInverse {
         -r3.x * s3 + r3.y * s1 - r3.z * s0,
         r2.x * s3 - r2.y * s1 + r2.z * s0,
     );
-    RowInverse {
-        inverse: from_rows([i0 * k, i1 * k, i2 * k, i3 * k]),
-        determinant: det,
-        hadamard_ratio: ratio_of_rows(rows, det),
-    }
+    (from_rows([i0 * k, i1 * k, i2 * k, i3 * k]), det)
 }
 
 /// Eigenvalues of a symmetric 4×4 matrix, ascending.
@@ -168,58 +176,32 @@ pub(crate) fn condition_number(m: &DMat4) -> f64 {
     }
 }
 
-/// The square-root-free Cholesky factorization M = L·D·Lᵀ of a 4×4 symmetric positive definite
-/// M, written out (it runs at every plant stage): L unit lower triangular, l_ij its entry
-/// below the diagonal, D diagonal with d_i > 0. Each pivot costs one division where
-/// Cholesky's L·Lᵀ costs a square root and a division, and the pivots are in series.
-/// Factored once, it solves for every right-hand side at that M (two Nyström stages share one).
+/// The inverse of a 4×4 symmetric positive definite M (the plant's mass matrix, at every
+/// stage), checked positive definite by Sylvester's criterion on its leading minors. By
+/// cofactors: each solve is then one matrix product, and no step waits on another's pivot
+/// (L·D·Lᵀ's four pivots and its triangular solves run in series; a default cycle took 7 %
+/// longer with it, BENCHMARKS.md). Built once, it solves for every right-hand side at that M
+/// (two Nyström stages share one).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Ldlt {
-    /// l10, l20, l30, l21, l31, l32.
-    lower: [f64; 6],
-    /// 1/d_i.
-    inverse_d: DVec4,
-}
+pub(crate) struct PositiveDefiniteInverse(DMat4);
 
-impl Ldlt {
-    /// L and D, or None if M is not positive definite (some d_i not positive, or not finite).
+impl PositiveDefiniteInverse {
+    /// M⁻¹, or None if M is not positive definite (or not finite).
     #[inline]
-    pub(crate) fn factor(m: &DMat4) -> Option<Self> {
-        // Column-major, and M is symmetric: a[j][i] = a[i][j] = M_ij.
-        let a = m.to_cols_array_2d();
-        let inverse = |d: f64| (d > 0.0 && d.is_finite()).then(|| 1.0 / d);
-        // e_ij = l_ij·d_j: the entries of L·D, kept to spare multiplications.
-        let k0 = inverse(a[0][0])?;
-        let (e10, e20, e30) = (a[0][1], a[0][2], a[0][3]);
-        let (l10, l20, l30) = (e10 * k0, e20 * k0, e30 * k0);
-        let k1 = inverse(a[1][1] - l10 * e10)?;
-        let e21 = a[1][2] - l20 * e10;
-        let e31 = a[1][3] - l30 * e10;
-        let (l21, l31) = (e21 * k1, e31 * k1);
-        let k2 = inverse(a[2][2] - l20 * e20 - l21 * e21)?;
-        let e32 = a[2][3] - l30 * e20 - l31 * e21;
-        let l32 = e32 * k2;
-        let k3 = inverse(a[3][3] - l30 * e30 - l31 * e31 - l32 * e32)?;
-        Some(Self {
-            lower: [l10, l20, l30, l21, l31, l32],
-            inverse_d: DVec4::new(k0, k1, k2, k3),
-        })
+    pub(crate) fn new(m: &DMat4) -> Option<Self> {
+        // M is symmetric: its columns are its rows.
+        let (inverse, det) = cofactor_inverse(&[m.x_axis, m.y_axis, m.z_axis, m.w_axis]);
+        let leading_2 = m.x_axis.x * m.y_axis.y - m.y_axis.x * m.x_axis.y;
+        // (M⁻¹)₃₃ = det(M's leading 3×3)/det M.
+        let leading_3 = inverse.w_axis.w * det;
+        let definite = m.x_axis.x > 0.0 && leading_2 > 0.0 && leading_3 > 0.0 && det > 0.0;
+        (definite && inverse.is_finite()).then_some(Self(inverse))
     }
 
-    /// x with M·x = b: L·y = b, then Lᵀ·x = D⁻¹·y.
+    /// x with M·x = b.
     #[inline]
     pub(crate) fn solve(&self, b: DVec4) -> DVec4 {
-        let [l10, l20, l30, l21, l31, l32] = self.lower;
-        let y0 = b.x;
-        let y1 = b.y - l10 * y0;
-        let y2 = b.z - l20 * y0 - l21 * y1;
-        let y3 = b.w - l30 * y0 - l31 * y1 - l32 * y2;
-        let z = DVec4::new(y0, y1, y2, y3) * self.inverse_d;
-        let x3 = z.w;
-        let x2 = z.z - l32 * x3;
-        let x1 = z.y - l21 * x2 - l31 * x3;
-        let x0 = z.x - l10 * x1 - l20 * x2 - l30 * x3;
-        DVec4::new(x0, x1, x2, x3)
+        self.0 * b
     }
 }
 
@@ -251,22 +233,25 @@ mod tests {
             assert!((mat * v - *lambda * v).length() < 1e-12, "{lambda}");
         }
         let b = DVec4::new(1.0, -2.0, 0.5, 3.0);
-        let x = Ldlt::factor(&m).unwrap().solve(b);
+        let x = PositiveDefiniteInverse::new(&m).unwrap().solve(b);
         assert!((m * x - b).length() < 1e-14);
-        assert!(Ldlt::factor(&(-m)).is_none());
+        assert!(PositiveDefiniteInverse::new(&(-m)).is_none());
         // Symmetric with a positive first pivot, indefinite further down: each pivot is checked.
         for k in 1..4 {
             let mut indefinite = m;
             indefinite.col_mut(k)[k] = -1.0;
-            assert!(Ldlt::factor(&indefinite).is_none(), "pivot {k}");
+            assert!(
+                PositiveDefiniteInverse::new(&indefinite).is_none(),
+                "pivot {k}"
+            );
         }
     }
 
-    /// L·D·Lᵀ solves dense symmetric positive definite systems of mixed scales (like a mass
+    /// The inverse solves dense symmetric positive definite systems of mixed scales (like a mass
     /// matrix, with its rotor inertias beside the plate's mass) to rounding, and refuses a
     /// positive semi-definite one.
     #[test]
-    fn ldlt_solves_dense_positive_definite_systems() {
+    fn positive_definite_inverse_solves_dense_systems() {
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = move || {
             seed ^= seed << 13;
@@ -279,14 +264,14 @@ mod tests {
             let scales = diag(DVec4::new(1.0, 0.1, 0.01, 1e-3));
             let m = scales * (g.transpose() * g + DMat4::IDENTITY * 0.05) * scales;
             let b = DVec4::new(next(), next(), next(), next());
-            let x = Ldlt::factor(&m).unwrap().solve(b);
+            let x = PositiveDefiniteInverse::new(&m).unwrap().solve(b);
             let want = m.inverse() * b;
             assert!((x - want).length() < 1e-9 * want.length(), "{x} vs {want}");
             assert!((m * x - b).length() < 1e-12 * b.length().max(1.0));
         }
         let v = DVec4::new(1.0, -2.0, 0.5, 3.0);
         let rank_one = DMat4::from_cols(v * v.x, v * v.y, v * v.z, v * v.w);
-        assert!(Ldlt::factor(&rank_one).is_none());
+        assert!(PositiveDefiniteInverse::new(&rank_one).is_none());
     }
 
     /// The cofactor inverse agrees with glam's on matrices with mixed scales, like A.

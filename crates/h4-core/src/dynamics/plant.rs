@@ -9,7 +9,7 @@ use glam::{DMat4, DVec3, DVec4};
 
 use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
 use crate::kinematics::Configuration;
-use crate::linalg::{self, Ldlt};
+use crate::linalg::{self, PositiveDefiniteInverse};
 use crate::params::Params;
 
 /// How the rods' mass is represented.
@@ -245,32 +245,33 @@ impl Plant {
         torque: DVec4,
         external_wrench: DVec4,
     ) -> Result<DVec4, PlantError> {
-        let mass = self.factored_mass_matrix(motion.configuration, &motion.jacobian)?;
-        Ok(self.acceleration(motion, &mass, torque, external_wrench))
+        let mass_inverse = self.inverse_mass_matrix(motion.configuration, &motion.jacobian)?;
+        Ok(self.acceleration(motion, &mass_inverse, torque, external_wrench))
     }
 
-    /// M(θ) factored, for every θ̈ at this configuration.
+    /// M(θ)⁻¹, for every θ̈ at this configuration.
     #[inline]
-    pub(crate) fn factored_mass_matrix(
+    pub(crate) fn inverse_mass_matrix(
         &self,
         cfg: &Configuration,
         j: &DMat4,
-    ) -> Result<Ldlt, PlantError> {
-        Ldlt::factor(&self.mass_matrix(cfg, j)).ok_or(PlantError::SingularMassMatrix)
+    ) -> Result<PositiveDefiniteInverse, PlantError> {
+        PositiveDefiniteInverse::new(&self.mass_matrix(cfg, j))
+            .ok_or(PlantError::SingularMassMatrix)
     }
 
-    /// [`Self::forward_dynamics`] with M(θ) of `motion`'s configuration already factored.
+    /// [`Self::forward_dynamics`] with M(θ)⁻¹ of `motion`'s configuration already at hand.
     #[inline(always)]
     pub(crate) fn acceleration(
         &self,
         motion: &MotionKinematics<'_>,
-        mass: &Ldlt,
+        mass_inverse: &PositiveDefiniteInverse,
         torque: DVec4,
         external_wrench: DVec4,
     ) -> DVec4 {
         let rhs = torque - self.bias(motion) - self.friction_torque(motion.theta_dot)
             + motion.transpose_map(external_wrench);
-        mass.solve(rhs)
+        mass_inverse.solve(rhs)
     }
 
     /// Torques that hold or move the robot with θ̈ (inverse dynamics of the plant).

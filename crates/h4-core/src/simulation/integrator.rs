@@ -4,7 +4,7 @@ use glam::{DMat4, DVec4};
 
 use crate::dynamics::{MotionKinematics, Plant, PlantError};
 use crate::kinematics::{Configuration, FkError, FkSettings, Robot, SingularityError};
-use crate::linalg::Ldlt;
+use crate::linalg::PositiveDefiniteInverse;
 use crate::pose::PlatePose;
 
 /// Plant state: motor angles and speeds, and the plate pose they close on.
@@ -23,7 +23,7 @@ pub enum Integrator {
     /// The default: Runge–Kutta–Nyström of 4th order for θ̈ = f(θ, θ̇) (Nyström's method for
     /// second-order equations that depend on the velocity, as in Kreyszig's *Advanced
     /// Engineering Mathematics*, §21.3). Its second and third stages share one position, so one
-    /// configuration and one factored mass matrix serve both: a step builds two stage
+    /// configuration and one inverted mass matrix serve both: a step builds two stage
     /// configurations and three mass matrices, RK4 three and four. On the drive's damping it is
     /// RK4: its velocity stages are RK4's.
     #[default]
@@ -58,12 +58,12 @@ pub enum StepFailure {
 }
 
 /// What a stage's θ̈ takes from its configuration alone, not from θ̇: A⁻¹, J = A⁻¹B and M(θ)
-/// factored. Stages at one configuration share it.
+/// inverted. Stages at one configuration share it.
 struct ConfigurationTerms<'a> {
     configuration: &'a Configuration,
     a_inverse: &'a DMat4,
     jacobian: DMat4,
-    mass: Ldlt,
+    mass_inverse: PositiveDefiniteInverse,
 }
 
 /// A stage's θ̈, its plate twist Ẋ = Jθ̇ and the plate's acceleration Ẍ = Jθ̈ + J̇θ̇.
@@ -79,12 +79,12 @@ impl<'a> ConfigurationTerms<'a> {
     fn new(plant: &Plant, configuration: &'a Configuration) -> Result<Self, StepFailure> {
         let a_inverse = configuration.a_inverse()?;
         let jacobian = configuration.jacobian_from(a_inverse);
-        let mass = plant.factored_mass_matrix(configuration, &jacobian)?;
+        let mass_inverse = plant.inverse_mass_matrix(configuration, &jacobian)?;
         Ok(Self {
             configuration,
             a_inverse,
             jacobian,
-            mass,
+            mass_inverse,
         })
     }
 
@@ -103,7 +103,7 @@ impl<'a> ConfigurationTerms<'a> {
             theta_dot,
         );
         let tau = torque(self.configuration.theta, theta_dot);
-        let theta_ddot = plant.acceleration(&motion, &self.mass, tau, DVec4::ZERO);
+        let theta_ddot = plant.acceleration(&motion, &self.mass_inverse, tau, DVec4::ZERO);
         StageRates {
             theta_ddot,
             twist: motion.twist,
