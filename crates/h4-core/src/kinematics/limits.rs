@@ -62,8 +62,10 @@ impl LimitViolation {
     }
 }
 
-/// Closest distance between segments [p0, p1] and [q0, q1] (either may be a point).
-pub(crate) fn segment_distance(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f64 {
+/// The squared closest distance between segments [p0, p1] and [q0, q1] (either may be a
+/// point): the limit checks compare it with squared clearances, and take its root only for a
+/// gap they report.
+pub(crate) fn segment_distance_squared(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f64 {
     let (u, v, w) = (p1 - p0, q1 - q0, p0 - q0);
     let (a, b, c, d, e) = (u.dot(u), u.dot(v), v.dot(v), u.dot(w), v.dot(w));
     // Parameters s on the first segment and t on the second of the closest points.
@@ -90,7 +92,7 @@ pub(crate) fn segment_distance(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f6
             (s, t)
         }
     };
-    (w + u * s - v * t).length()
+    (w + u * s - v * t).length_squared()
 }
 
 impl Robot {
@@ -155,42 +157,41 @@ impl Robot {
         // Each rod lies `spacing/2` from its pair's centre line B_i C_i, so two pairs whose
         // centre lines are farther apart than that twice plus the clearance cannot touch.
         let centre = |i: usize| (cfg.elbows[i], cfg.elbows[i] + cfg.rods[i]);
+        let pairs_apart = (g.rod_spacing_m + g.rod_diameter_m).powi(2);
         for i in 0..4 {
             for j in (i + 1)..4 {
                 let ((a0, a1), (b0, b1)) = (centre(i), centre(j));
-                let apart = segment_distance(a0, a1, b0, b1) - g.rod_spacing_m;
-                if apart > g.rod_diameter_m {
+                if segment_distance_squared(a0, a1, b0, b1) > pairs_apart {
                     continue;
                 }
-                let distance = pairwise_min(&rods[i], &rods[j]);
-                let gap_m = distance - g.rod_diameter_m;
-                if gap_m < 0.0 {
+                let distance_squared = pairwise_min_squared(&rods[i], &rods[j]);
+                if distance_squared < g.rod_diameter_m.powi(2) {
                     visit(LimitViolation::RodsCollide {
                         legs: (i + 1, j + 1),
-                        gap_m,
+                        gap_m: distance_squared.sqrt() - g.rod_diameter_m,
                     })?;
                 }
             }
         }
         let bars = self.lateral_bars(cfg);
         let clearance = 0.5 * (g.rod_diameter_m + g.lateral_bar_diameter_m);
+        let pair_clear = (clearance + 0.5 * g.rod_spacing_m).powi(2);
         for (leg, pair) in rods.iter().enumerate() {
             let bar = 1 - cfg.leg_joint[leg];
             let (b0, b1) = bars[bar];
             let (c0, c1) = centre(leg);
-            if segment_distance(c0, c1, b0, b1) - 0.5 * g.rod_spacing_m > clearance {
+            if segment_distance_squared(c0, c1, b0, b1) > pair_clear {
                 continue;
             }
-            let distance = pair
+            let distance_squared = pair
                 .iter()
-                .map(|&(r0, r1)| segment_distance(r0, r1, b0, b1))
+                .map(|&(r0, r1)| segment_distance_squared(r0, r1, b0, b1))
                 .fold(f64::INFINITY, f64::min);
-            let gap_m = distance - clearance;
-            if gap_m < 0.0 {
+            if distance_squared < clearance * clearance {
                 visit(LimitViolation::RodHitsLateralBar {
                     leg: leg + 1,
                     bar: bar + 1,
-                    gap_m,
+                    gap_m: distance_squared.sqrt() - clearance,
                 })?;
             }
         }
@@ -227,12 +228,12 @@ impl Robot {
     }
 }
 
-/// Smallest distance between any rod of one pair and any of another.
-fn pairwise_min(a: &[(DVec3, DVec3); 2], b: &[(DVec3, DVec3); 2]) -> f64 {
+/// Smallest squared distance between any rod of one pair and any of another.
+fn pairwise_min_squared(a: &[(DVec3, DVec3); 2], b: &[(DVec3, DVec3); 2]) -> f64 {
     let mut best = f64::INFINITY;
     for &(p0, p1) in a {
         for &(q0, q1) in b {
-            best = best.min(segment_distance(p0, p1, q0, q1));
+            best = best.min(segment_distance_squared(p0, p1, q0, q1));
         }
     }
     best
@@ -261,7 +262,7 @@ mod tests {
                 1 => q0,
                 _ => point(),
             };
-            let got = segment_distance(p0, p1, q0, q1);
+            let got = segment_distance_squared(p0, p1, q0, q1).sqrt();
             let n = 400;
             let mut brute = f64::INFINITY;
             for i in 0..=n {
