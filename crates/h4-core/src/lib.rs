@@ -13,6 +13,8 @@ mod params;
 mod pose;
 mod scenarios;
 mod simulation;
+#[cfg(test)]
+mod test_noise;
 mod trajectory;
 
 pub use control::axis_loop_stability;

@@ -252,13 +252,7 @@ mod tests {
     /// positive semi-definite one.
     #[test]
     fn positive_definite_inverse_solves_dense_systems() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::test_noise::uniform_noise(0x9e37_79b9_7f4a_7c15_u64);
         for _ in 0..200 {
             let g = DMat4::from_cols_array(&std::array::from_fn(|_| next()));
             let scales = diag(DVec4::new(1.0, 0.1, 0.01, 1e-3));
@@ -277,13 +271,7 @@ mod tests {
     /// The cofactor inverse agrees with glam's on matrices with mixed scales, like A.
     #[test]
     fn row_inverse_matches_glam() {
-        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::test_noise::uniform_noise(0x2545_f491_4f6c_dd1d_u64);
         for _ in 0..200 {
             let rows: [DVec4; 4] =
                 std::array::from_fn(|_| DVec4::new(next(), next(), next(), 0.1 * next()));

@@ -246,13 +246,7 @@ mod tests {
     /// Against a brute-force search over both segments' parameters.
     #[test]
     fn segment_distance_matches_sampling() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::test_noise::uniform_noise(0x9e37_79b9_7f4a_7c15_u64);
         let mut point = || DVec3::new(next(), next(), next());
         for case in 0..300 {
             let (p0, p1, q0) = (point(), point(), point());
