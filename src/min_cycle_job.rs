@@ -117,12 +117,16 @@ impl MinCycleJob {
         self.failure.is_some() || self.search.outcome().is_some()
     }
 
-    /// Runs cycles until about `budget` of wall time has gone.
+    /// Runs cycles until about `budget` of wall time has gone, and at least one slice (a cycle
+    /// started or [`STEPS_PER_CHECK`] steps of one), so the search moves on whatever the budget.
     pub fn advance(&mut self, budget: web_time::Duration) {
         let start = web_time::Instant::now();
-        while !self.is_complete() && start.elapsed() < budget {
+        while !self.is_complete() {
             if let Err(e) = self.advance_steps() {
                 self.fail(e);
+            }
+            if start.elapsed() >= budget {
+                break;
             }
         }
     }
@@ -180,5 +184,26 @@ mod tests {
         let t = direct.answer.cycle_time_s;
         assert!(t > 0.49 && t < 0.84, "{t}");
         assert_eq!(direct.binding, h4_core::Binding::Torque);
+    }
+
+    /// With no budget, a call runs one slice: the search is spread over as many frames as it
+    /// has slices (each run of at least 0.49 s is several slices), however fast the machine.
+    #[test]
+    fn with_no_budget_a_call_runs_one_slice() {
+        let mut job = MinCycleJob::new(&Settings::default()).unwrap();
+        let mut calls = 0;
+        while !job.is_complete() {
+            job.advance(web_time::Duration::ZERO);
+            calls += 1;
+            assert!(calls < 1_000_000);
+        }
+        assert!(matches!(job.status(), JobStatus::Found(_)));
+        let slices_per_run = 490 / STEPS_PER_CHECK;
+        assert!(slices_per_run >= 2);
+        let runs = job.search.runs();
+        assert!(
+            runs >= 5 && calls >= runs * slices_per_run,
+            "{calls} calls, {runs} runs"
+        );
     }
 }

@@ -160,7 +160,9 @@ fn the_gain_map_computes_marks_unstable_cells_and_a_click_loads_gains() {
 }
 
 /// "Shortest Tc" searches in the frame's background and says which limit binds; "Set Tc" uses
-/// the answer. (The CLI's test checks the answer against the limits through the core.)
+/// the answer. (The CLI's test checks the answer against the limits through the core; the
+/// job's unit tests, that it runs a slice at a time: how many frames it takes here depends on
+/// the machine's speed.)
 #[test]
 fn the_shortest_cycle_is_found_in_the_background_and_can_be_set() {
     let mut h = support::harness(H4App::headless(Settings::default()));
@@ -173,7 +175,6 @@ fn the_shortest_cycle_is_found_in_the_background_and_can_be_set() {
         frames += 1;
         assert!(frames < 5_000, "no answer");
     }
-    assert!(frames > 1, "searched over several frames");
     let t = h.state().shortest_cycle_s().unwrap();
     assert!(t > 0.49 && t < 0.84, "{t}");
     h.get_by_label_contains("the torque binds");

@@ -179,8 +179,9 @@ pub(crate) fn condition_number(m: &DMat4) -> f64 {
 /// The inverse of a 4×4 symmetric positive definite M (the plant's mass matrix, at every
 /// stage), checked positive definite by Sylvester's criterion on its leading minors. By
 /// cofactors: each solve is then one matrix product, and no step waits on another's pivot
-/// (L·D·Lᵀ's four pivots and its triangular solves run in series; a default cycle took 7 %
-/// longer with it, BENCHMARKS.md). Built once, it solves for every right-hand side at that M
+/// (L·D·Lᵀ's four pivots and its triangular solves run in series; a default cycle's plant steps
+/// took about 3 % longer with it, BENCHMARKS.md). M must be exactly symmetric (the plant builds
+/// it as half + halfᵀ + D). Built once, it solves for every right-hand side at that M
 /// (two Nyström stages share one).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct PositiveDefiniteInverse(DMat4);
@@ -236,7 +237,7 @@ mod tests {
         let x = PositiveDefiniteInverse::new(&m).unwrap().solve(b);
         assert!((m * x - b).length() < 1e-14);
         assert!(PositiveDefiniteInverse::new(&(-m)).is_none());
-        // Symmetric with a positive first pivot, indefinite further down: each pivot is checked.
+        // Symmetric with a positive first pivot, indefinite further down.
         for k in 1..4 {
             let mut indefinite = m;
             indefinite.col_mut(k)[k] = -1.0;
@@ -245,6 +246,23 @@ mod tests {
                 "pivot {k}"
             );
         }
+    }
+
+    /// Each of Sylvester's leading minors is checked on its own: each matrix has a positive
+    /// determinant and fails exactly one minor (M₀₀; the leading 2×2; the leading 3×3, whose
+    /// trailing 3×3 minor is positive, so reading the wrong entry of M⁻¹ would pass it).
+    #[test]
+    fn each_leading_minor_is_checked() {
+        for (diagonal, fails) in [
+            ([-1.0, -1.0, 1.0, 1.0], "M00"),
+            ([1.0, -1.0, -1.0, 1.0], "the leading 2x2 minor"),
+            ([1.0, 1.0, -1.0, -1.0], "the leading 3x3 minor"),
+        ] {
+            let m = diag(DVec4::from_array(diagonal));
+            assert!(m.determinant() > 0.0);
+            assert!(PositiveDefiniteInverse::new(&m).is_none(), "{fails}");
+        }
+        assert!(PositiveDefiniteInverse::new(&DMat4::IDENTITY).is_some());
     }
 
     /// The inverse solves dense symmetric positive definite systems of mixed scales (like a mass

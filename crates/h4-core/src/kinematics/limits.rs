@@ -135,13 +135,15 @@ impl Robot {
         }
         // asin(|ŝ·y|) > max only if (s·y)² > sin²(max)·|s|²: the test on squares first, so
         // the arcsine is taken for the rare leg near its limit only (the reach check asks this
-        // of hundreds of poses before every run). The factor keeps rounding from skipping one.
+        // of hundreds of poses before every run). The factor keeps rounding from skipping one;
+        // a limit of 0 (no tilt at all) is always tested exactly.
         let sin_max = l.ball_joint_max_tilt_rad.clamp(0.0, FRAC_PI_2).sin();
         let near_tilt = sin_max * sin_max * (1.0 - 1e-9);
         for leg in 0..4 {
             let rod = cfg.rods[leg];
             let along = rod.dot(self.legs()[leg].motor_axis);
-            if along * along <= near_tilt * rod.length_squared() {
+            if l.ball_joint_max_tilt_rad > 0.0 && along * along <= near_tilt * rod.length_squared()
+            {
                 continue;
             }
             let tilt_rad = self.ball_joint_tilt_rad(cfg, leg);

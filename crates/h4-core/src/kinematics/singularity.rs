@@ -60,14 +60,16 @@ impl Configuration {
         })
     }
 
-    /// Whether leg `leg`'s serial margin is below `threshold` (or not a number): the test of
-    /// [`Self::serial_margins`] on squares, B_ii² < threshold²·|∂B_i/∂θ_i|²·|s_i|², without its
-    /// two square roots and division (the simulator asks it of every step and every reference).
+    /// Whether `serial_margins()[leg] < threshold`, tested on squares,
+    /// B_ii² < threshold²·|∂B_i/∂θ_i|²·|s_i|², without the margin's two square roots and
+    /// division (the simulator asks it of every step and every reference). As there, a zero
+    /// (or not finite) length makes the margin 0, and a NaN B_ii is not below.
     #[inline]
     pub fn serial_margin_below(&self, leg: usize, threshold: f64) -> bool {
         let scale = self.elbow_tangents[leg].length_squared() * self.rods[leg].length_squared();
         let b = self.b[leg];
-        !(scale > 0.0 && b * b >= threshold * threshold * scale)
+        let degenerate = scale.is_nan() || scale <= 0.0;
+        threshold > 0.0 && (degenerate || b * b < threshold * threshold * scale)
     }
 
     /// A with its rotation column divided by d: [s_iᵀ, s_iᵀ(z_b × r_k)/d], all in metres.
@@ -91,39 +93,53 @@ impl Configuration {
 
 #[cfg(test)]
 mod tests {
-    use crate::kinematics::{Robot, WorkingMode};
+    use crate::kinematics::Robot;
     use crate::pose::PlatePose;
     use crate::Params;
-    use glam::DVec3;
+    use glam::{DVec3, DVec4};
 
-    /// The test on squares says what the margins say, across the workspace out to its rim
-    /// (where margins fall towards 0) and for thresholds from the halt's to nearly 1.
+    /// The test on squares says what the margins say: on configurations of random motor
+    /// angles and plate poses (not closed, so every margin from 0 to 1 occurs), for the
+    /// thresholds the simulator uses and others, and for a zero-length rod, a NaN B_ii and
+    /// thresholds that are not positive.
     #[test]
     fn serial_margin_below_is_the_margin_compared() {
         let robot = Robot::new(Params::default()).unwrap();
-        let (mut below, mut above) = (0, 0);
-        for ix in -12..=12 {
-            for iy in -12..=12 {
-                let position = DVec3::new(0.05 * f64::from(ix), 0.05 * f64::from(iy), -0.55);
-                let pose = PlatePose::new(position, 0.02 * f64::from(ix - iy));
-                let Ok(theta) = robot.inverse_kinematics(&pose, WorkingMode::ELBOW_OUT) else {
-                    continue;
-                };
-                let configuration = robot.configuration(theta, &pose);
-                let margins = configuration.serial_margins();
-                for threshold in [0.005, 0.02, 0.3, 0.7, 0.95] {
-                    for (leg, margin) in margins.into_iter().enumerate() {
-                        let is_below = configuration.serial_margin_below(leg, threshold);
-                        assert_eq!(is_below, margin < threshold, "{pose:?} leg {leg}");
-                        if is_below {
-                            below += 1;
-                        } else {
-                            above += 1;
-                        }
-                    }
+        let thresholds = [0.005, 0.02, 0.1, 0.3, 0.7, 0.95];
+        let mut below = [0; 6];
+        let mut next = crate::test_noise::uniform_noise(0x5851_f42d_4c95_7f2d_u64);
+        let configurations = 5000;
+        for _ in 0..configurations {
+            let theta = DVec4::new(next(), next(), next(), next()) * 6.0;
+            let position = DVec3::new(next(), next(), next() - 0.5);
+            let configuration = robot.configuration(theta, &PlatePose::new(position, next()));
+            let margins = configuration.serial_margins();
+            for (t, &threshold) in thresholds.iter().enumerate() {
+                for (leg, margin) in margins.into_iter().enumerate() {
+                    let is_below = configuration.serial_margin_below(leg, threshold);
+                    assert_eq!(is_below, margin < threshold, "{theta} leg {leg}");
+                    below[t] += usize::from(is_below);
                 }
             }
         }
-        assert!(below > 100 && above > 100, "{below} below, {above} above");
+        // Both outcomes, many times, for every threshold, the simulator's two included.
+        assert!(
+            below.iter().all(|&n| n > 20 && n < 4 * configurations - 20),
+            "{below:?} of {configurations}"
+        );
+        let mut odd = robot.configuration(DVec4::splat(0.6), &PlatePose::default());
+        odd.rods[0] = DVec3::ZERO;
+        odd.b[0] = 0.0;
+        odd.b[1] = f64::NAN;
+        let margins = odd.serial_margins();
+        for threshold in [0.02, 0.0, -1.0, f64::NAN] {
+            for (leg, &margin) in margins.iter().enumerate().take(2) {
+                assert_eq!(
+                    odd.serial_margin_below(leg, threshold),
+                    margin < threshold,
+                    "leg {leg}, threshold {threshold}"
+                );
+            }
+        }
     }
 }
