@@ -210,7 +210,7 @@ fn rod_kinetic_energy_matches_integration_along_the_rods() {
         let by_twist = integrated(
             std::array::from_fn(|leg| theta_dot[leg] * cfg.elbow_tangents[leg]),
             std::array::from_fn(|leg| {
-                let r = cfg.joint_offsets[cfg.leg_joint[leg]];
+                let r = cfg.joint_offsets[robot.legs()[leg].joint];
                 twist.truncate() + twist.w * DVec3::new(-r.y, r.x, 0.0)
             }),
         );

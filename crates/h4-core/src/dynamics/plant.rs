@@ -8,7 +8,7 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::{joint_map, joint_map_transpose, MotionKinematics, PlateMass};
-use crate::kinematics::Configuration;
+use crate::kinematics::{Configuration, LEG_JOINT};
 use crate::linalg::{self, PositiveDefiniteInverse};
 use crate::params::Params;
 
@@ -157,7 +157,7 @@ impl Plant {
     /// M(θ), from the configuration and its J alone.
     #[inline(always)]
     fn mass_matrix(&self, cfg: &Configuration, j: &DMat4) -> DMat4 {
-        let masses = self.joint_masses(&cfg.leg_joint);
+        let masses = self.joint_masses(&LEG_JOINT);
         let plate = PlateMass::new(
             &cfg.joint_offsets,
             masses,
@@ -170,7 +170,7 @@ impl Plant {
         // V = ½PJ + m_bc·W, M = JᵀV + (JᵀV)ᵀ + D: one product, and M exactly symmetric.
         let tangents = &cfg.elbow_tangents;
         let v = DMat4::from_cols_array_2d(&std::array::from_fn(|i| {
-            let w = joint_map_transpose(cfg.joint_offsets[cfg.leg_joint[i]], tangents[i]);
+            let w = joint_map_transpose(cfg.joint_offsets[LEG_JOINT[i]], tangents[i]);
             (0.5 * plate.times(j.col(i)) + self.m_bc * w).to_array()
         }));
         // Jᵀ·V column by column: glam's matrix product is not always inlined here.
@@ -187,7 +187,7 @@ impl Plant {
     fn bias(&self, motion: &MotionKinematics<'_>) -> DVec4 {
         let cfg = motion.configuration;
         let g = DVec3::new(0.0, 0.0, -self.gravity);
-        let masses = self.joint_masses(&cfg.leg_joint);
+        let masses = self.joint_masses(&LEG_JOINT);
         // Bias acceleration of D_k (θ̈ = 0): T_k·J̇θ̇ − α̇²r_k.
         let alpha_dot = motion.twist.w;
         let joint_acc = cfg
@@ -208,7 +208,7 @@ impl Plant {
         let mut joint_bias = DVec4::ZERO;
         let elbow_gravity = if self.options.arm_gravity { 1.0 } else { 0.0 };
         for i in 0..4 {
-            let k = cfg.leg_joint[i];
+            let k = LEG_JOINT[i];
             let r = cfg.joint_offsets[k];
             let tangent = cfg.elbow_tangents[i];
             let td = motion.theta_dot[i];

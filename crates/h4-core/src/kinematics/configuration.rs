@@ -2,6 +2,7 @@
 
 use glam::{DMat4, DVec3, DVec4};
 
+use super::robot::LEG_JOINT;
 use super::Robot;
 use crate::linalg;
 use crate::pose::PlatePose;
@@ -42,8 +43,6 @@ pub struct Configuration {
     pub rods: [DVec3; 4],
     /// r_k = D_k − O_t.
     pub joint_offsets: [DVec3; 2],
-    /// Which joint each leg hangs on.
-    pub leg_joint: [usize; 4],
     /// Row i = [s_iᵀ, s_iᵀ(z_b × r_k)].
     pub a: DMat4,
     /// Diagonal of B: B_ii = s_iᵀ ∂B_i/∂θ_i.
@@ -178,12 +177,11 @@ impl Robot {
         joint_offsets: [DVec3; 2],
     ) -> Configuration {
         let g = &self.params().geometry;
-        let legs = self.legs();
         let mut rods = [DVec3::ZERO; 4];
         let mut rows = [DVec4::ZERO; 4];
         let mut b = DVec4::ZERO;
         for i in 0..4 {
-            let r = joint_offsets[legs[i].joint];
+            let r = joint_offsets[LEG_JOINT[i]];
             let rod = self.attachment(i, pose, &joint_offsets) - arms.elbows[i];
             // s·(z × r) = s_y r_x − s_x r_y.
             rows[i] = rod.extend(rod.y * r.x - rod.x * r.y);
@@ -199,7 +197,6 @@ impl Robot {
             arms: arms.arms,
             rods,
             joint_offsets,
-            leg_joint: legs.map(|l| l.joint),
             a: linalg::from_rows(rows),
             b,
             a_inverse: inverse.inverse,
@@ -293,7 +290,7 @@ impl Configuration {
         let theta_dot = theta_dot.to_array();
         let mut c = [0.0; 4];
         for i in 0..4 {
-            let k = self.leg_joint[i];
+            let k = LEG_JOINT[i];
             let (s, td) = (self.rods[i], theta_dot[i]);
             let rel = joint_velocity[k] - td * self.elbow_tangents[i];
             c[i] = -td * td * s.dot(self.arms[i])

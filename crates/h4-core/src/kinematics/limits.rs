@@ -16,7 +16,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::DVec3;
 
-use super::{Configuration, Robot};
+use super::{Configuration, Robot, LEG_JOINT};
 
 /// A limit of the real robot that a configuration breaks.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -179,7 +179,7 @@ impl Robot {
         let clearance = 0.5 * (g.rod_diameter_m + g.lateral_bar_diameter_m);
         let pair_clear = (clearance + 0.5 * g.rod_spacing_m).powi(2);
         for (leg, pair) in rods.iter().enumerate() {
-            let bar = 1 - cfg.leg_joint[leg];
+            let bar = 1 - LEG_JOINT[leg];
             let (b0, b1) = bars[bar];
             let (c0, c1) = centre(leg);
             if segment_distance_squared(c0, c1, b0, b1) > pair_clear {

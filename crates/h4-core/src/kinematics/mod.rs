@@ -17,6 +17,7 @@ pub use configuration::{Configuration, SingularityError};
 pub use fk::{FkError, FkSettings};
 pub use ik::{Branch, IkError, WorkingMode};
 pub use limits::LimitViolation;
+pub(crate) use robot::LEG_JOINT;
 pub use robot::{Leg, Robot, RobotPoints};
 pub use singularity::{SingularityMeasures, PLATE_ROLL_BAND_M, PLATE_ROLL_BAND_RAD};
 pub use transmission::{Semiaxis, Transmission};

@@ -47,6 +47,10 @@ pub struct RobotPoints {
 }
 
 /// Motor azimuths φi = −45°, +45°, +135°, +225°.
+/// The joint D_k each leg hangs on: legs 1 and 2 on D1, legs 3 and 4 on D2 (h4-model.md). A
+/// constant, so the per-stage dynamics index with it at no cost.
+pub(crate) const LEG_JOINT: [usize; 4] = [0, 0, 1, 1];
+
 const AZIMUTHS_DEG: [f64; 4] = [-45.0, 45.0, 135.0, 225.0];
 
 impl Robot {
@@ -62,7 +66,7 @@ impl Robot {
         let g = &params.geometry;
         let w = g.attachment_offset_m;
         // C1 = D1 − w·y, C2 = D1 + w·y, C3 = D2 + w·y, C4 = D2 − w·y.
-        let offsets = [(0, -w), (0, w), (1, w), (1, -w)];
+        let offsets = [-w, w, w, -w];
         let legs = std::array::from_fn(|i| {
             let (s, c) = AZIMUTHS_DEG[i].to_radians().sin_cos();
             let radial_axis = DVec3::new(c, s, 0.0);
@@ -70,8 +74,8 @@ impl Robot {
                 motor_in_base: g.motor_radius_m * radial_axis,
                 radial_axis,
                 motor_axis: DVec3::new(-s, c, 0.0),
-                joint: offsets[i].0,
-                attachment_from_joint: DVec3::new(0.0, offsets[i].1, 0.0),
+                joint: LEG_JOINT[i],
+                attachment_from_joint: DVec3::new(0.0, offsets[i], 0.0),
             }
         });
         Self { params, legs }
@@ -107,7 +111,7 @@ impl Robot {
     /// C_i = O_t + r_k + (C_i − D_k) for leg `leg`, from the joint offsets r_k(α) of `pose`.
     pub(crate) fn attachment(&self, leg: usize, pose: &PlatePose, offsets: &[DVec3; 2]) -> DVec3 {
         let l = &self.legs[leg];
-        pose.position + offsets[l.joint] + l.attachment_from_joint
+        pose.position + offsets[LEG_JOINT[leg]] + l.attachment_from_joint
     }
 
     /// Elbow B_i in Σb: A_i + L cos θ x_ai − L sin θ z_b (paper, §3.2).
