@@ -138,9 +138,9 @@ impl Plant {
     }
 
     /// Mass on each joint D_k from the plate side of its legs and its lateral bar.
-    fn joint_masses(&self, leg_joint: &[usize; 4]) -> [f64; 2] {
+    fn joint_masses(&self) -> [f64; 2] {
         let mut m = [self.lateral_mass; 2];
-        for &k in leg_joint {
+        for k in LEG_JOINT {
             m[k] += self.m_cc;
         }
         m
@@ -157,7 +157,7 @@ impl Plant {
     /// M(θ), from the configuration and its J alone.
     #[inline(always)]
     fn mass_matrix(&self, cfg: &Configuration, j: &DMat4) -> DMat4 {
-        let masses = self.joint_masses(&LEG_JOINT);
+        let masses = self.joint_masses();
         let plate = PlateMass::new(
             &cfg.joint_offsets,
             masses,
@@ -187,7 +187,7 @@ impl Plant {
     fn bias(&self, motion: &MotionKinematics<'_>) -> DVec4 {
         let cfg = motion.configuration;
         let g = DVec3::new(0.0, 0.0, -self.gravity);
-        let masses = self.joint_masses(&LEG_JOINT);
+        let masses = self.joint_masses();
         // Bias acceleration of D_k (θ̈ = 0): T_k·J̇θ̇ − α̇²r_k.
         let alpha_dot = motion.twist.w;
         let joint_acc = cfg

@@ -46,11 +46,11 @@ pub struct RobotPoints {
     pub tool_angle_rad: f64,
 }
 
-/// Motor azimuths φi = −45°, +45°, +135°, +225°.
 /// The joint D_k each leg hangs on: legs 1 and 2 on D1, legs 3 and 4 on D2 (h4-model.md). A
 /// constant, so the per-stage dynamics index with it at no cost.
 pub(crate) const LEG_JOINT: [usize; 4] = [0, 0, 1, 1];
 
+/// Motor azimuths φi = −45°, +45°, +135°, +225°.
 const AZIMUTHS_DEG: [f64; 4] = [-45.0, 45.0, 135.0, 225.0];
 
 impl Robot {
