@@ -216,17 +216,17 @@ pub struct RunArgs {
     /// The payload (kg) the dynamic controller's model assumes; default: the true one.
     #[arg(long, value_name = "KG", allow_negative_numbers = true)]
     pub model_payload: Option<f64>,
-    /// Fixed plant integration step (s; 5e-6..1e-2, dividing ΔT). Without it the step is chosen
-    /// from the dynamics: ΔT when that is stable (1 ms with the paper's gains), shorter for a
-    /// stiff servo or friction.
+    /// Fixed plant integration step (s; from 5e-6 up to ΔT, dividing it). Without it the step
+    /// is chosen from the dynamics: ΔT when that is stable (1 ms with the paper's gains),
+    /// shorter for a stiff servo or friction.
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Write the time series as CSV to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
     pub csv: Option<PathBuf>,
     /// Keep every N-th plant step in the CSV (1 keeps all: the torque ripples at ΔT).
-    #[arg(long, default_value_t = 1)]
-    pub record_every: usize,
+    #[arg(long, default_value = "1")]
+    pub record_every: std::num::NonZeroUsize,
     /// Write the summary as JSON to FILE, or to stdout with `-`.
     #[arg(long, value_name = "FILE|-")]
     pub summary_json: Option<String>,

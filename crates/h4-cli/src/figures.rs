@@ -82,7 +82,7 @@ pub enum FigureError {
     Draw(String),
     #[error("rasterising the figure's SVG failed: {0}")]
     Rasterise(String),
-    #[error("cannot write {path}: {source}")]
+    #[error("cannot write {path}")]
     Io {
         path: PathBuf,
         #[source]

@@ -13,9 +13,15 @@ fn main() -> ExitCode {
     let cli = match cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
-            // --help and --version go to stdout as usual.
-            let _ = e.print();
-            return ExitCode::SUCCESS;
+            // --help and --version go to stdout as usual; a full disk is an error, a reader
+            // that went away (`h4 --help | head -1`) is not.
+            return match e.print() {
+                Err(io) if io.kind() != std::io::ErrorKind::BrokenPipe => {
+                    eprintln_line(&format!("error: cannot write the help: {io}"));
+                    ExitCode::FAILURE
+                }
+                _ => ExitCode::SUCCESS,
+            };
         }
         Err(e) => {
             // clap spreads an error over several lines; keep it to one, without the usage.

@@ -350,7 +350,10 @@ fn run_can_turn_the_plate_during_the_transfer() {
     // Turning costs torque: more than the flat cycle's 4.98 N·m.
     let peak = v["peak_torque_nm"].as_array().unwrap();
     assert!(peak.iter().any(|t| t.as_f64().unwrap() > 5.5), "{v}");
-    assert_one_line_error(&h4(&["run", "--rotation-deg", "95"]), "rotation_rad");
+    assert_one_line_error(
+        &h4(&["run", "--rotation-deg", "95"]),
+        "plate's turn must be under ±90°",
+    );
 }
 
 /// `--late` and `--model-payload` reach the run and its summary; a bad payload is refused by
@@ -387,4 +390,54 @@ fn run_takes_the_controller_timing_and_the_models_payload() {
         "{}",
         stderr(&bad)
     );
+}
+
+/// Hostile files and options found by review: an endless parameter file, parameters given by
+/// position, a pose on the parallel singularity, a grid step past the slice, a full disk for
+/// the help, no CSV rows at all.
+#[test]
+fn hostile_files_and_options_are_refused_or_answered_plainly() {
+    assert_one_line_error(
+        &h4(&["--params", "/dev/zero", "params"]),
+        "parameter file is over 65536 bytes",
+    );
+    let path = temp_dir("by-position").join("p.json");
+    std::fs::write(&path, "[[0.3, 0.5]]").unwrap();
+    assert_one_line_error(
+        &h4(&["--params", path.to_str().unwrap(), "params"]),
+        "must be an object with named fields",
+    );
+    // α where det A = 0 at this point (found by bisection): cond(A) is infinite.
+    let o = h4(&["ik", "0", "0", "-0.5", "91.29618747600985"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("cond_a: ∞"), "{text}");
+    assert!(
+        text.contains("warning: too close to the parallel singularity"),
+        "{text}"
+    );
+    assert!(text.lines().all(|l| l.len() < 200), "{text}");
+    let o = h4(&["ik", "0", "0", "-0.5", "91.29618747600985", "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(json["cond_a"].is_null(), "{json}");
+    assert_one_line_error(
+        &h4(&["workspace", "--z", "-0.5", "--step", "1e308"]),
+        "longer than the slice (1.2 m)",
+    );
+    assert_one_line_error(
+        &h4(&["workspace", "--z", "1e308"]),
+        "--z must be in [-1, 0] m",
+    );
+    assert_one_line_error(&h4(&["workspace", "--y", "0", "--alpha", "400"]), "--alpha");
+    assert_one_line_error(&h4(&["run", "--record-every", "0"]), "--record-every");
+    let full = std::fs::File::options()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_h4"))
+        .arg("--help")
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_one_line_error(&o, "cannot write the help");
 }

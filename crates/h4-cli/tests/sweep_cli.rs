@@ -444,7 +444,17 @@ fn min_cycle_refuses_unknown_laws_and_bad_limits() {
             "--torque-limit",
             "nan",
         ]),
-        "--torque-limit must be a positive number",
+        "--torque-limit must be in [0.001, 10000] N·m, got NaN",
+    );
+    assert_one_line_error(
+        &h4(&[
+            "min-cycle",
+            "--controller",
+            "dynamic",
+            "--torque-limit",
+            "1e308",
+        ]),
+        "--torque-limit must be in [0.001, 10000] N·m, got 1.000e308",
     );
     assert_one_line_error(
         &h4(&[

@@ -96,3 +96,20 @@ fn heavy_friction_runs_with_a_shorter_step() {
         without.worst_joint_error_rad()
     );
 }
+
+/// Friction too stiff for any accepted step (100 N·m of Coulomb friction smoothed over
+/// 1e-4 rad/s needs a step near 1e-7 s) is refused as such, not as a bad `--dt` nobody gave.
+#[test]
+fn friction_too_stiff_for_any_step_is_said_so() {
+    let mut params = Params::default();
+    params.friction.coulomb_nm = 100.0;
+    params.friction.viscous_nm_per_rad_s = 100.0;
+    params.friction.coulomb_smoothing_rad_s = 1e-4;
+    params.validate().unwrap();
+    let e = SimConfig::default().validate(&params).unwrap_err();
+    let SimError::TooStiffForAnyStep { needed_s, min_s } = e else {
+        panic!("{e:?}");
+    };
+    assert!(needed_s < min_s, "{needed_s} {min_s}");
+    assert!(e.to_string().contains("too stiff"), "{e}");
+}

@@ -14,9 +14,12 @@ struct IkAnswer {
     theta_deg: [f64; 4],
     mode: u8,
     serial_margin: [f64; 4],
-    /// Scale-invariant cond(A) (rotation column divided by d) and its inverse, 0..1.
-    cond_a: f64,
+    /// Scale-invariant cond(A) (rotation column divided by d), null on the parallel
+    /// singularity where it is infinite; and its inverse, 0..1.
+    cond_a: Option<f64>,
     parallel_margin: f64,
+    /// Why the pose is too close to a singularity for a target (the app refuses it), if it is.
+    near_singularity: Option<String>,
     /// On y = 0 at α = 0, where a real articulated plate could roll (h4-model.md).
     near_plate_roll: bool,
     /// Whether the robot can get to the pose from home (see [`AssemblySide`]).
@@ -73,9 +76,12 @@ pub fn ik(params: Params, pose: [f64; 4], mode: u8, json: bool) -> anyhow::Resul
         theta_deg: theta.to_array().map(f64::to_degrees),
         mode: mode.index(),
         serial_margin: m.serial_margin,
-        // Infinite exactly at the parallel singularity: said as a large finite number.
-        cond_a: m.cond_a.min(f64::MAX),
+        cond_a: Some(m.cond_a).filter(|c| c.is_finite()),
         parallel_margin: m.parallel_margin(),
+        near_singularity: configuration
+            .check_well_conditioned()
+            .err()
+            .map(|e| e.to_string()),
         near_plate_roll: m.near_plate_roll,
         assembly: robot.assembly_side(theta, &pose),
         limits,
@@ -84,13 +90,25 @@ pub fn ik(params: Params, pose: [f64; 4], mode: u8, json: bool) -> anyhow::Resul
     if json {
         return print_out(&serde_json::to_string_pretty(&answer)?);
     }
+    let cond_a = answer.cond_a.map_or_else(
+        || "∞ (on the parallel singularity)".to_owned(),
+        |c| {
+            if c < 1e6 {
+                format!("{c:.2}")
+            } else {
+                format!("{c:.2e}")
+            }
+        },
+    );
     let mut text = format!(
-        "theta_deg: {}\nmode: {}\nserial_margin: {}\ncond_a: {:.2}",
+        "theta_deg: {}\nmode: {}\nserial_margin: {}\ncond_a: {cond_a}",
         fmt4(answer.theta_deg, 4),
         answer.mode,
         fmt4(answer.serial_margin, 3),
-        answer.cond_a
     );
+    if let Some(why) = &answer.near_singularity {
+        text.push_str(&format!("\nwarning: {why}"));
+    }
     for limit in &answer.limits {
         text.push_str(&format!("\nlimit: {}", limit.message));
     }

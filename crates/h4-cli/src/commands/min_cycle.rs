@@ -6,8 +6,8 @@
 
 use anyhow::bail;
 use h4_core::{
-    probe_cycle, AdeptCycle, ControllerKind, CycleProbe, Gains, MinCycleSearch, MotionLaw, Params,
-    PlantStep, SimConfig, MIN_CYCLE_WINDOW_MS,
+    probe_cycle, AdeptCycle, ControllerKind, CycleProbe, Gains, Limits, MinCycleSearch, MotionLaw,
+    Params, PlantStep, SimConfig, MIN_CYCLE_WINDOW_MS,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -116,8 +116,13 @@ pub fn motion_law(law: LawArg, accel_fraction: Option<f64>) -> anyhow::Result<Mo
 pub fn search(params: Params, args: &MinCycleArgs) -> anyhow::Result<Search> {
     let law = motion_law(args.law, args.accel_fraction)?;
     let torque_limit_nm = args.torque_limit.unwrap_or(params.limits.max_torque_nm);
-    if !(torque_limit_nm.is_finite() && torque_limit_nm > 0.0) {
-        bail!("--torque-limit must be a positive number of N·m, got {torque_limit_nm:?}");
+    let range = Limits::MAX_TORQUE_RANGE_NM;
+    if !range.contains(&torque_limit_nm) {
+        bail!(
+            "--torque-limit must be in [{}, {}] N·m, got {torque_limit_nm:.3e}",
+            range.start(),
+            range.end()
+        );
     }
     let config = config_with(args.controller, Gains::PAPER, OnOff::Off, PlantStep::Auto);
     config.validate(&params)?;

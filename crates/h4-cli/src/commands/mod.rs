@@ -7,6 +7,7 @@ mod run;
 mod sweep;
 mod workspace;
 
+use std::io::Read;
 use std::path::Path;
 
 use anyhow::Context;
@@ -54,7 +55,25 @@ fn load_params(path: Option<&Path>) -> anyhow::Result<Params> {
     let Some(path) = path else {
         return Ok(Params::default());
     };
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read parameter file {}", path.display()))?;
-    Params::from_json(&text).with_context(|| format!("in {}", path.display()))
+    let cannot_read = || format!("cannot read parameter file {}", path.display());
+    let within = || format!("in {}", path.display());
+    let bytes = read_at_most(path, Params::MAX_JSON_BYTES + 1).with_context(cannot_read)?;
+    if bytes.len() > Params::MAX_JSON_BYTES {
+        let max_bytes = Params::MAX_JSON_BYTES;
+        return Err(h4_core::ParamsError::TooLong { max_bytes }).with_context(within);
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|_| anyhow::anyhow!("the file is not UTF-8 text"))
+        .with_context(cannot_read)?;
+    Params::from_json(&text).with_context(within)
+}
+
+/// The file's first `max_bytes` bytes (all of it when shorter): an endless file such as
+/// /dev/zero is not read to its end.
+fn read_at_most(path: &Path, max_bytes: usize) -> std::io::Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(u64::try_from(max_bytes).unwrap_or(u64::MAX))
+        .read_to_end(&mut bytes)?;
+    Ok(bytes)
 }

@@ -39,6 +39,9 @@ impl Traces {
 }
 
 pub fn paper(params: &Params, out: &Path) -> anyhow::Result<()> {
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!("--out {} is not a folder", out.display());
+    }
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut runs = Vec::new();
     for s in &PAPER_SCENARIOS {

@@ -181,7 +181,7 @@ fn simulate_streaming(
     mut csv: Option<&mut Sink>,
 ) -> anyhow::Result<(Summary, Option<SimError>)> {
     let cycle = AdeptCycle::with_rotation(args.cycle_time, args.rotation_deg.to_radians())?;
-    let every = args.record_every.max(1);
+    let every = args.record_every.get();
     if let Some(out) = csv.as_deref_mut() {
         out.line(StepRecord::CSV_HEADER)?;
     }

@@ -98,7 +98,10 @@ pub fn parse_list(flag: &'static str, text: &str) -> Result<Vec<f64>, SweepError
                 if i == last {
                     stop
                 } else {
-                    start + (stop - start) * (i as f64 / last as f64)
+                    // Weighted, not start + (stop − start)·f: the difference of two huge ends
+                    // overflows.
+                    let f = i as f64 / last as f64;
+                    start * (1.0 - f) + stop * f
                 }
             })
             .collect());

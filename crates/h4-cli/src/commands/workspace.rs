@@ -50,6 +50,20 @@ pub fn workspace(params: Params, args: &WorkspaceArgs) -> anyhow::Result<()> {
         (None, Some(y_m)) => (SlicePlane::Vertical { y_m }, Z_RANGE_M),
         _ => bail!("give exactly one of --z (a horizontal slice) or --y (a vertical one)"),
     };
+    let (level_m, level_range) = match plane {
+        SlicePlane::Horizontal { z_m } => (z_m, ("--z", Z_RANGE_M)),
+        SlicePlane::Vertical { y_m } => (y_m, ("--y", XY_RANGE_M)),
+    };
+    let (flag, (low, high)) = level_range;
+    if !(low..=high).contains(&level_m) {
+        bail!("{flag} must be in [{low}, {high}] m, the slices' extent, got {level_m:.3e}");
+    }
+    if !(-180.0..=180.0).contains(&args.alpha_deg) {
+        bail!(
+            "--alpha must be in [-180, 180]°, got {:.3e}",
+            args.alpha_deg
+        );
+    }
     let robot = Robot::new(params)?;
     let slice = WorkspaceSlice::new(
         plane,

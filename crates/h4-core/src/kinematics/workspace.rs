@@ -71,6 +71,10 @@ pub enum WorkspaceError {
     EmptyGrid,
     #[error("a grid of {cells:.0} cells is too fine (at most {max}); use a larger step")]
     TooFine { cells: f64, max: usize },
+    #[error(
+        "a grid step of {step_m:.3e} m is longer than the slice ({span_m} m); use at most that"
+    )]
+    TooCoarse { step_m: f64, span_m: f64 },
 }
 
 /// A workspace slice: a grid of cells over two ranges of the slice's plane, at rotation α.
@@ -120,6 +124,10 @@ impl WorkspaceSlice {
         let (du, dv) = (u_range_m.1 - u_range_m.0, v_range_m.1 - v_range_m.0);
         if step_m <= 0.0 || du <= 0.0 || dv <= 0.0 {
             return Err(WorkspaceError::EmptyGrid);
+        }
+        let span_m = du.min(dv);
+        if step_m > span_m {
+            return Err(WorkspaceError::TooCoarse { step_m, span_m });
         }
         let (columns, rows) = ((du / step_m).ceil(), (dv / step_m).ceil());
         let cells = columns * rows;

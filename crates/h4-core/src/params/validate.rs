@@ -28,6 +28,8 @@ pub enum ParamsError {
     UnreachableHome(#[source] IkError),
     #[error("parameter file is not valid JSON for H4 parameters: {0}")]
     Json(String),
+    #[error("parameter file is over {max_bytes} bytes (the defaults take about 1 kB)")]
+    TooLong { max_bytes: usize },
 }
 
 /// Lengths (m) a lab-sized H4 can have: 1 mm to 10 m.
@@ -42,6 +44,11 @@ const ANGLE_RAD: RangeInclusive<f64> = -std::f64::consts::PI..=std::f64::consts:
 const INERTIA_KGM2: RangeInclusive<f64> = 1e-8..=100.0;
 /// Masses that may be zero (kg).
 const MASS_KG: RangeInclusive<f64> = 0.0..=1_000.0;
+
+impl super::Limits {
+    /// Torque limits a motor may have (N·m).
+    pub const MAX_TORQUE_RANGE_NM: RangeInclusive<f64> = 1e-3..=1e4;
+}
 
 /// `value` is finite and inside `range`.
 pub(crate) fn check_in(
@@ -135,7 +142,11 @@ impl Params {
                 l.ball_joint_max_tilt_rad,
                 0.0..=std::f64::consts::FRAC_PI_2,
             ),
-            ("limits.max_torque_nm", l.max_torque_nm, 1e-3..=1e4),
+            (
+                "limits.max_torque_nm",
+                l.max_torque_nm,
+                super::Limits::MAX_TORQUE_RANGE_NM,
+            ),
             ("limits.rated_speed_rad_s", l.rated_speed_rad_s, 1e-3..=1e4),
             (
                 "friction.viscous_nm_per_rad_s",
@@ -181,11 +192,24 @@ impl Params {
         Ok(())
     }
 
+    /// The longest parameter file [`Params::from_json`] reads (bytes).
+    pub const MAX_JSON_BYTES: usize = 64 * 1024;
+
     /// Parses parameters from JSON (missing fields take their defaults) and validates them.
+    /// Every group is an object with named fields: serde alone would also read a group from
+    /// an array, by position.
     #[cfg(feature = "serde")]
     pub fn from_json(text: &str) -> Result<Self, ParamsError> {
-        let params: Self =
-            serde_json::from_str(text).map_err(|e| ParamsError::Json(e.to_string()))?;
+        if text.len() > Self::MAX_JSON_BYTES {
+            return Err(ParamsError::TooLong {
+                max_bytes: Self::MAX_JSON_BYTES,
+            });
+        }
+        let json = |e: serde_json::Error| ParamsError::Json(e.to_string());
+        let given: serde_json::Value = serde_json::from_str(text).map_err(json)?;
+        let defaults = serde_json::to_value(Self::default()).map_err(json)?;
+        require_named_fields(&given, &defaults, "the file")?;
+        let params: Self = serde_json::from_str(text).map_err(json)?;
         params.validate()?;
         Ok(params)
     }
@@ -195,6 +219,32 @@ impl Params {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).unwrap_or_default()
     }
+}
+
+/// `given` is an object wherever `shape` (the defaults) is one, at every depth; `place` names
+/// where in the file `given` sits. Fields `shape` lacks are left to serde's unknown-field error.
+#[cfg(feature = "serde")]
+fn require_named_fields(
+    given: &serde_json::Value,
+    shape: &serde_json::Value,
+    place: &str,
+) -> Result<(), ParamsError> {
+    let serde_json::Value::Object(fields) = shape else {
+        return Ok(());
+    };
+    let serde_json::Value::Object(given_fields) = given else {
+        return Err(ParamsError::Json(format!(
+            "{place} must be an object with named fields, like `h4 params` prints"
+        )));
+    };
+    given_fields
+        .iter()
+        .try_for_each(|(name, value)| match fields.get(name) {
+            Some(field_shape) => {
+                require_named_fields(value, field_shape, &format!("field `{name}`"))
+            }
+            None => Ok(()),
+        })
 }
 
 #[cfg(all(test, feature = "serde"))]
@@ -219,6 +269,49 @@ mod tests {
         assert!(matches!(e, ParamsError::Json(_)), "{e}");
         let e = Params::from_json(r#"{"limits": {"torque": 3}}"#).unwrap_err();
         assert!(e.to_string().contains("torque"), "{e}");
+    }
+
+    #[test]
+    fn groups_given_as_arrays_are_refused() {
+        for text in [
+            "[]",
+            "[[0.3, 0.5]]",
+            r#"{"geometry": [0.2, 0.26]}"#,
+            "7",
+            r#""x""#,
+        ] {
+            let e = Params::from_json(text).unwrap_err();
+            assert!(
+                e.to_string()
+                    .contains("must be an object with named fields"),
+                "{text}: {e}"
+            );
+        }
+        let e = Params::from_json(r#"{"geometry": [0.2]}"#).unwrap_err();
+        assert!(e.to_string().contains("`geometry`"), "{e}");
+        // Arrays where the defaults have one (the home position) still parse.
+        let home = Params::default().geometry.home.position;
+        let text = format!(
+            r#"{{"geometry": {{"home": {{"position": [{}, {}, {}], "alpha_rad": 0}}}}}}"#,
+            home.x, home.y, home.z
+        );
+        assert_eq!(
+            Params::from_json(&text).map(|p| p.geometry.home.position),
+            Ok(home)
+        );
+    }
+
+    #[test]
+    fn a_file_over_the_limit_is_refused_before_parsing() {
+        let mut text = Params::default().to_json();
+        assert!(Params::from_json(&text).is_ok());
+        text.push_str(&" ".repeat(Params::MAX_JSON_BYTES));
+        assert_eq!(
+            Params::from_json(&text),
+            Err(ParamsError::TooLong {
+                max_bytes: Params::MAX_JSON_BYTES
+            })
+        );
     }
 
     #[test]

@@ -147,6 +147,12 @@ impl SimConfig {
         let period = self.gains.sample_period_s;
         let max_s = period.min(*range.end());
         let dt = self.plant_dt_s(params);
+        if self.plant_step == PlantStep::Auto && dt.is_finite() && dt < *range.start() {
+            return Err(SimError::TooStiffForAnyStep {
+                needed_s: dt,
+                min_s: *range.start(),
+            });
+        }
         if !(dt.is_finite() && dt >= *range.start() && dt <= max_s) {
             return Err(SimError::PlantStep {
                 value_s: dt,

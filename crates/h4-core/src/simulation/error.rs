@@ -28,6 +28,9 @@ pub enum SimError {
     /// up (see [`crate::SimConfig::stable_plant_step_s`]).
     #[error("the plant step {value_s:?} s is too long for these gains and friction: at most {max_s:.2e} s is stable")]
     TooStiff { value_s: f64, max_s: f64 },
+    /// No accepted plant step is stable: the automatic one would be below the shortest.
+    #[error("the gains and friction are too stiff to simulate: they need a plant step of {needed_s:.1e} s, under the shortest allowed {min_s:?} s (lower Kv or the friction, or smooth the Coulomb friction more)")]
+    TooStiffForAnyStep { needed_s: f64, min_s: f64 },
     #[error("the trajectory leaves the workspace at t = {t_s:.3} s")]
     Unreachable {
         t_s: f64,
@@ -62,11 +65,12 @@ pub enum HaltReason {
     SerialSingularity { leg: usize },
     #[error("motor {motor} is {:.0}° off its reference", .error_rad.abs().to_degrees())]
     JointRunaway { motor: usize, error_rad: f64 },
-    #[error("motor {motor} spins at {speed_rad_s:.0} rad/s, over {factor}× the rated speed")]
+    #[error("motor {motor} spins at {speed_rad_s:.3} rad/s, over {factor}× its rated {rated_rad_s} rad/s")]
     OverSpeed {
         motor: usize,
         speed_rad_s: f64,
         factor: f64,
+        rated_rad_s: f64,
     },
     #[error("arm {arm} hit its mechanical stop at {:.1}°", .angle_rad.to_degrees())]
     ArmStop { arm: usize, angle_rad: f64 },

@@ -482,6 +482,7 @@ fn runaway(r: &StepRecord, configuration: &Configuration, params: &Params) -> Op
                 motor: i + 1,
                 speed_rad_s: speed,
                 factor: RUNAWAY_SPEED_FACTOR,
+                rated_rad_s: limits.rated_speed_rad_s,
             })
         } else if configuration.serial_margin_below(i, HALT_SERIAL_MARGIN) {
             Some(HaltReason::SerialSingularity { leg: i + 1 })

@@ -136,14 +136,14 @@ impl AdeptCycle {
     /// carried across, starting and stopping at rest with the horizontal motion.
     ///
     /// `rotation_rad` must be finite and |rotation_rad| < [`Self::ALPHA_LIMIT_RAD`] (90°),
-    /// else [`TrajectoryError::Invalid`] with field `"rotation_rad"`. Near 90° the motor
+    /// else [`TrajectoryError::Rotation`]. Near 90° the motor
     /// torques grow without bound, and the simulator refuses the cycle as out of reach when a
     /// pose comes too close to the singularity (beyond 88.5° for the default robot).
     pub fn with_rotation(cycle_time_s: f64, rotation_rad: f64) -> Result<Self, TrajectoryError> {
         if !rotation_rad.is_finite() || rotation_rad.abs() >= Self::ALPHA_LIMIT_RAD {
-            return Err(TrajectoryError::Invalid {
-                field: "rotation_rad",
-                value: rotation_rad,
+            return Err(TrajectoryError::Rotation {
+                value_deg: rotation_rad.to_degrees(),
+                limit_deg: Self::ALPHA_LIMIT_RAD.to_degrees(),
             });
         }
         let mut cycle = Self::new(cycle_time_s)?;
@@ -332,10 +332,7 @@ mod tests {
             assert!(
                 matches!(
                     AdeptCycle::with_rotation(0.84, bad),
-                    Err(TrajectoryError::Invalid {
-                        field: "rotation_rad",
-                        ..
-                    })
+                    Err(TrajectoryError::Rotation { .. })
                 ),
                 "{bad}"
             );

@@ -44,6 +44,8 @@ pub enum TrajectoryError {
     },
     #[error("{field} must be finite and in range, got {value:?}")]
     Invalid { field: &'static str, value: f64 },
+    #[error("the plate's turn must be under ±{limit_deg:.0}° (α = ±90° is the parallel singularity), got {value_deg:.1}°")]
+    Rotation { value_deg: f64, limit_deg: f64 },
 }
 
 /// What the plate is asked to do.
