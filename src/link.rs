@@ -7,8 +7,9 @@
 //! corner rounding; the payload's own inertia in kg·m²), then the kinematics views `&ws=0&ell=0&asm=0&jac=0` (workspace
 //! slice, ellipsoids, assembly modes, Jacobian panel) and, while a lesson is open,
 //! `&lesson=L.S` (lesson L, step S, from 0).
-//! Every key is optional except `v`; a link with an unknown key, a bad number or an
-//! out-of-range value is rejected as a whole, so a half-read scenario never runs.
+//! Every key is optional except `v`; a link with an unknown or repeated key, a bad number or an
+//! out-of-range value, or longer than [`MAX_LINK_CHARS`], is rejected as a whole, so a
+//! half-read scenario never runs.
 
 use h4_core::{ControllerKind, WorkingMode};
 
@@ -23,9 +24,17 @@ use crate::settings::{
 /// Version written into links; older or newer links are refused with a notice.
 pub const LINK_VERSION: u32 = 1;
 
+/// The longest link read (characters): every link the app writes is under 400.
+pub const MAX_LINK_CHARS: usize = 1000;
+
+/// Longest part of a value quoted back in an error (characters).
+const MAX_QUOTED_CHARS: usize = 24;
+
 /// Why a link could not be used.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum LinkError {
+    /// Over [`MAX_LINK_CHARS`] characters.
+    TooLong,
     /// No `v=` key, or a version this build does not read.
     Version(String),
     /// A `key=value` pair that is unknown or malformed.
@@ -35,12 +44,16 @@ pub enum LinkError {
 impl core::fmt::Display for LinkError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
+            Self::TooLong => write!(
+                f,
+                "the link is over {MAX_LINK_CHARS} characters, longer than any this app writes"
+            ),
             Self::Version(v) if v.is_empty() => write!(f, "the link has no version (v=…)"),
             Self::Version(v) => write!(
                 f,
                 "the link is for version {v}, this app reads version {LINK_VERSION}"
             ),
-            Self::Field { key, reason } => write!(f, "'{key}' {reason}"),
+            Self::Field { key, reason } => write!(f, "'{}' {reason}", quoted(key)),
         }
     }
 }
@@ -100,7 +113,18 @@ fn lesson(key: &str, value: &str) -> Result<LessonProgress, LinkError> {
             lesson: usize::from(l),
             step: usize::from(s),
         }),
-        None => Err(field(key, format!("must be lesson.step, got '{value}'"))),
+        None => Err(field(
+            key,
+            format!("must be lesson.step, got '{}'", quoted(value)),
+        )),
+    }
+}
+
+/// `text` as quoted back to the user: at most [`MAX_QUOTED_CHARS`] characters, then "…".
+fn quoted(text: &str) -> String {
+    match text.char_indices().nth(MAX_QUOTED_CHARS) {
+        Some((end, _)) => format!("{}…", &text[..end]),
+        None => text.to_owned(),
     }
 }
 
@@ -114,7 +138,7 @@ fn field(key: &str, reason: impl Into<String>) -> LinkError {
 fn number(key: &str, value: &str) -> Result<f64, LinkError> {
     match value.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(field(key, format!("is not a number: '{value}'"))),
+        _ => Err(field(key, format!("is not a number: '{}'", quoted(value)))),
     }
 }
 
@@ -149,7 +173,7 @@ fn working_mode(key: &str, value: &str) -> Result<WorkingMode, LinkError> {
         Ok(n) if n < 16 => Ok(WorkingMode::from_index(n)),
         _ => Err(field(
             key,
-            format!("must be a working mode 0..15, got '{value}'"),
+            format!("must be a working mode 0..15, got '{}'", quoted(value)),
         )),
     }
 }
@@ -158,28 +182,42 @@ fn flag(key: &str, value: &str) -> Result<bool, LinkError> {
     match value {
         "1" | "true" => Ok(true),
         "0" | "false" => Ok(false),
-        _ => Err(field(key, format!("must be 0 or 1, got '{value}'"))),
+        _ => Err(field(
+            key,
+            format!("must be 0 or 1, got '{}'", quoted(value)),
+        )),
     }
 }
 
 /// Applies a link (the URL fragment, with or without `#`) on top of `base`.
 pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
     let link = link.trim().trim_start_matches('#');
+    if link.chars().count() > MAX_LINK_CHARS {
+        return Err(LinkError::TooLong);
+    }
     let mut s = base.clone();
     let mut version = None;
-    for pair in link.split('&').filter(|p| !p.is_empty()) {
+    let pairs: Vec<&str> = link.split('&').filter(|p| !p.is_empty()).collect();
+    for (k, pair) in pairs.iter().enumerate() {
         let Some((key, value)) = pair.split_once('=') else {
             return Err(field(pair, "has no value"));
         };
+        let repeated = pairs[..k]
+            .iter()
+            .any(|earlier| earlier.split_once('=').is_some_and(|(e, _)| e == key));
+        if repeated {
+            return Err(field(key, "is given twice"));
+        }
         match key {
             "v" => version = Some(value.to_owned()),
             "mode" => {
                 s.mode = Mode::from_name(value)
-                    .ok_or_else(|| field(key, format!("is not a mode: '{value}'")))?;
+                    .ok_or_else(|| field(key, format!("is not a mode: '{}'", quoted(value))))?;
             }
             "ctrl" => {
-                s.controller = ControllerKind::from_name(value)
-                    .ok_or_else(|| field(key, format!("is not a controller: '{value}'")))?;
+                s.controller = ControllerKind::from_name(value).ok_or_else(|| {
+                    field(key, format!("is not a controller: '{}'", quoted(value)))
+                })?;
             }
             "kp" => s.gains.kp_per_s = in_range(key, value, &Gains::KP_RANGE_PER_S)?,
             "kd" => s.gains.kd = in_range(key, value, &Gains::KD_RANGE)?,
@@ -194,7 +232,10 @@ pub fn decode(link: &str, base: &Settings) -> Result<Settings, LinkError> {
                 s.motion_law = LawChoice::from_name(value).ok_or_else(|| {
                     field(
                         key,
-                        format!("must be quintic, cycloidal or trapezoidal, got '{value}'"),
+                        format!(
+                            "must be quintic, cycloidal or trapezoidal, got '{}'",
+                            quoted(value)
+                        ),
                     )
                 })?;
             }
@@ -267,8 +308,32 @@ mod tests {
             "v=7&kp=10",
             "v=1&sat=yes",
             "v=1&kp",
+            "v=1&kp=60&kp=60",
+            "v=2&v=1&kp=60",
         ] {
             assert!(decode(bad, &d).is_err(), "accepted {bad}");
         }
+    }
+
+    #[test]
+    fn long_links_and_values_are_not_quoted_back_whole() {
+        let d = Settings::default();
+        let nines = "9".repeat(100_000);
+        assert_eq!(
+            decode(&format!("v=1&kp={nines}"), &d),
+            Err(LinkError::TooLong)
+        );
+        let long = "9".repeat(MAX_LINK_CHARS - 20);
+        for link in [format!("v=1&kp={long}"), format!("v=1&{long}=1")] {
+            let shown = decode(&link, &d).unwrap_err().to_string();
+            assert!(shown.chars().count() < 120, "{shown}");
+            assert!(
+                shown.contains(&format!("{}…", &long[..MAX_QUOTED_CHARS])),
+                "{shown}"
+            );
+        }
+        // Short values are quoted whole.
+        let shown = decode("v=1&sat=yes", &d).unwrap_err().to_string();
+        assert!(shown.ends_with("got 'yes'"), "{shown}");
     }
 }

@@ -182,6 +182,14 @@ impl RunSettings {
         }
     }
 
+    /// Every value inside the ranges the app's controls allow (those [`Settings::sanitized`]
+    /// keeps): stored runs are checked with it, since storage can be edited.
+    pub fn is_in_range(&self) -> bool {
+        let mut settings = Settings::default();
+        self.apply(&mut settings);
+        Self::of(&settings.sanitized()) == *self
+    }
+
     /// These settings put back into `s` (the rest of `s` stays).
     pub fn apply(&self, s: &mut Settings) {
         s.controller = self.controller;
@@ -245,7 +253,7 @@ impl RunEntry {
     }
 
     fn is_valid(&self) -> bool {
-        self.figures().iter().all(|v| v.is_finite()) && self.settings.gains.validate().is_ok()
+        self.figures().iter().all(|v| v.is_finite()) && self.settings.is_in_range()
     }
 }
 
@@ -684,6 +692,22 @@ mod tests {
         assert!(loaded
             .entries()
             .all(|e| e.signals.as_ref().is_none_or(RunSignals::is_valid)));
+        // Settings no control allows (an edited store) drop the run, each on its own.
+        let edits = [
+            ("cycle_time_s", serde_json::json!(9.5)),
+            ("payload_kg", serde_json::json!(90.0)),
+            ("rotation_deg", serde_json::json!(85.0)),
+            ("corner_overlap", serde_json::json!(0.45)),
+            ("payload_inertia_kgm2", serde_json::json!(-1.0)),
+        ];
+        for (field, value) in edits {
+            let mut e = entry.clone();
+            e["settings"][field] = value;
+            json["entries"] = serde_json::json!([entry.clone(), e]);
+            storage.set_string(STORAGE_KEY, json.to_string());
+            let loaded = RunLibrary::load(&storage).unwrap();
+            assert_eq!(loaded.entries().count(), 1, "{field}");
+        }
         // Garbage is ignored, not a panic.
         storage.set_string(STORAGE_KEY, "{not json".to_owned());
         assert!(RunLibrary::load(&storage).is_none());

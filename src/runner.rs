@@ -151,19 +151,28 @@ impl Runner {
             return;
         }
         let (params, config) = params_and_config(s);
-        let trajectory = match s.mode {
-            Mode::Adept => match s.adept_cycle() {
-                Ok(cycle) => PlateTrajectory::Adept(cycle),
-                Err(e) => {
-                    self.error = Some(e.into());
-                    return;
-                }
-            },
-            _ => PlateTrajectory::Hold(from.unwrap_or(s.target)),
+        let built = match s.mode {
+            Mode::Adept => s
+                .adept_cycle()
+                .map_err(SimError::from)
+                .and_then(|cycle| Simulation::new(params, config, PlateTrajectory::Adept(cycle))),
+            _ => Self::holding(params, config, from.unwrap_or(s.target)),
         };
-        match Simulation::new(params, config, trajectory) {
+        match built {
             Ok(sim) => self.sim = Some(sim),
             Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// A simulation holding `pose`, or home when `pose` is out of reach (a link's target, say):
+    /// the robot stays on screen, and the target panel says why the target cannot be held.
+    fn holding(params: Params, config: SimConfig, pose: PlatePose) -> Result<Simulation, SimError> {
+        let home = params.geometry.home;
+        match Simulation::new(params.clone(), config, PlateTrajectory::Hold(pose)) {
+            Err(SimError::TargetUnreachable(_) | SimError::Unreachable { .. }) => {
+                Simulation::new(params, config, PlateTrajectory::Hold(home))
+            }
+            built => built,
         }
     }
 

@@ -333,7 +333,6 @@ fn hand_picked_links() {
         "v=1&alpha_deg=-180",
         "v=1&alpha_deg=180",
         "kp=1&v=1",
-        "v=1&kp=1&kp=2",
     ];
     for text in accepted {
         let verdict = check(text).unwrap_or_else(|e| panic!("{e}"));
@@ -347,6 +346,8 @@ fn hand_picked_links() {
         "v=01",
         "v=1.0",
         "v=1&v=2",
+        "v=1&v=1",
+        "v=1&kp=1&kp=2",
         "v=1&kp=1e400",
         "v=1&kp=NaN",
         "v=1&kp=inf",

@@ -76,3 +76,27 @@ fn a_target_across_the_parallel_singularity_is_refused() {
     );
     h.get_by_label_contains("would pass through each other");
 }
+
+/// A follow-target link whose target is out of reach keeps the robot on screen (held at home)
+/// and says why, instead of leaving an empty view.
+#[test]
+fn a_link_to_an_unreachable_target_keeps_the_robot_drawn() {
+    let link = "#v=1&mode=follow&x=0.6&y=0.6&z=-0.2&alpha_deg=85";
+    let mut h = support::harness(H4App::from_link(Settings::default(), Some(link)));
+    h.run_steps(3);
+    let app = h.state();
+    assert_eq!(app.settings().mode, Mode::FollowTarget);
+    assert!(app.target_error().is_some(), "the target is out of reach");
+    assert!(app.sim_error().is_none(), "{:?}", app.sim_error());
+    let home = h4_core::Params::default().geometry.home;
+    let robot = h4_core::Robot::new(h4_core::Params::default()).unwrap();
+    let home_theta = robot
+        .inverse_kinematics(&home, h4_core::WorkingMode::ELBOW_OUT)
+        .unwrap();
+    let drawn = app.drawn_theta().expect("the robot is drawn");
+    assert!(
+        (drawn - home_theta).abs().max_element() < 1e-6,
+        "{drawn} vs {home_theta}"
+    );
+    h.get_by_label_contains("out of reach");
+}

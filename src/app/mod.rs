@@ -203,7 +203,8 @@ impl H4App {
     }
 
     /// Starts from stored settings, overridden by a scenario link (the URL fragment) if any.
-    /// A link that cannot be read loads the defaults and says so.
+    /// A link that cannot be read loads the paper's scenario (the stored layout and preferences
+    /// stay, as with Reset) and says so.
     pub fn from_link(stored: Settings, link: Option<&str>) -> Self {
         let Some(link) = link.map(str::trim).filter(|l| is_link(l)) else {
             return Self::headless(stored);
@@ -215,13 +216,10 @@ impl H4App {
                 app
             }
             Err(e) => {
-                let defaults = Settings {
-                    camera: stored.camera,
-                    ..Settings::default()
-                };
-                let mut app = Self::headless(defaults);
+                let mut app = Self::headless(stored.with_scenario_defaults());
                 app.notices.push(Notice::error(format!(
-                    "This link could not be used ({e}); the default scenario is loaded instead."
+                    "This link could not be used ({e}); the paper's scenario is loaded instead, \
+                     your layout and preferences kept."
                 )));
                 app
             }
@@ -1039,13 +1037,19 @@ fn settings_from_link(
         ..base.clone()
     };
     let decoded = link::decode(link, &base)?;
-    let step = decoded
-        .lesson
-        .and_then(crate::lessons::clamp_progress)
-        .and_then(crate::lessons::lesson_step);
-    let Some((_, step)) = step else {
+    let Some(progress) = decoded.lesson else {
         return Ok((decoded, None));
     };
+    let (_, step) =
+        crate::lessons::lesson_step(progress).ok_or_else(|| link::LinkError::Field {
+            key: "lesson".to_owned(),
+            reason: format!(
+                "must name one of the {} lessons (from 0) and one of its steps, got {}.{}",
+                crate::lessons::LESSONS.len(),
+                progress.lesson,
+                progress.step
+            ),
+        })?;
     let own_scene = crate::lessons::SceneSettings::of(&decoded);
     let mut scene = base;
     (step.setup)(&mut scene);
