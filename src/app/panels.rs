@@ -136,7 +136,7 @@ impl H4App {
     /// egui's zoom: the user's text size, larger while presenting. (In the browser the page's
     /// own zoom, Ctrl + and Ctrl −, comes on top through the device pixel ratio.)
     fn apply_zoom(&self, ctx: &egui::Context) {
-        apply_small_text_size(ctx);
+        apply_house_style(ctx);
         let presenting = if self.settings.presentation {
             PRESENTATION_ZOOM
         } else {
@@ -326,12 +326,13 @@ impl H4App {
                 {
                     out.push(Command::ToggleHelp);
                 }
+                Self::text_size_ui(ui, out);
             });
         });
         rects
     }
 
-    /// Side panels, presentation mode, text size and the camera.
+    /// Side panels and presentation mode.
     fn panel_toggles_ui(
         &mut self,
         ui: &mut egui::Ui,
@@ -363,10 +364,17 @@ impl H4App {
         if ui::explained(ui, present, Control::PresentationMode, highlight).clicked() {
             out.push(Command::TogglePresentation);
         }
-        for (label, step, control) in [
-            ("A−", -1, Control::TextSmaller),
+    }
+
+    /// A− and A+ at the bar's right end: the text they grow or shrink sits to their left, so
+    /// they stay under the pointer for the next click.
+    /// Where the row has no room left for them, they wrap onto the next like any other item.
+    fn text_size_ui(ui: &mut egui::Ui, out: &mut Vec<Command>) {
+        let buttons = [
             ("A+", 1, Control::TextLarger),
-        ] {
+            ("A−", -1, Control::TextSmaller),
+        ];
+        let mut add = |ui: &mut egui::Ui, (label, step, control): (&str, i8, Control)| {
             if ui
                 .small_button(label)
                 .on_hover_text(control.tooltip())
@@ -374,7 +382,30 @@ impl H4App {
             {
                 out.push(Command::Zoom(step));
             }
+        };
+        let width = |text: &str| {
+            egui::WidgetText::from(text)
+                .into_galley(
+                    ui,
+                    Some(egui::TextWrapMode::Extend),
+                    f32::INFINITY,
+                    egui::TextStyle::Button,
+                )
+                .size()
+                .x
+        };
+        let spacing = ui.spacing();
+        let needed = width("A+")
+            + width("A−")
+            + 4.0 * spacing.button_padding.x
+            + 2.0 * spacing.item_spacing.x;
+        if ui.available_size_before_wrap().x < needed {
+            buttons.into_iter().rev().for_each(|b| add(ui, b));
+            return;
         }
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            buttons.into_iter().for_each(|b| add(ui, b));
+        });
     }
 
     /// "Reset view" in the 3D view's top-right corner: the camera belongs to the view.
@@ -553,20 +584,23 @@ impl H4App {
     }
 }
 
-/// egui's small text is 9 pt: too small for captions read off a projector. Set once, in every
-/// theme's style (checked each frame: tests run the app without eframe's creation context).
-fn apply_small_text_size(ctx: &egui::Context) {
-    if ctx
-        .global_style()
+/// The app's changes to egui's style, set once in every theme's style (checked each frame:
+/// tests run the app without eframe's creation context): small text at [`SMALL_PT`] (egui's 9 pt
+/// is too small for captions read off a projector), and solid scroll bars.
+fn apply_house_style(ctx: &egui::Context) {
+    let style = ctx.global_style();
+    let small = style
         .text_styles
         .get(&egui::TextStyle::Small)
-        .map(|f| f.size)
-        != Some(SMALL_PT)
-    {
+        .map(|f| f.size);
+    if small != Some(SMALL_PT) || style.spacing.scroll.floating {
         ctx.all_styles_mut(|style| {
             style
                 .text_styles
                 .insert(egui::TextStyle::Small, egui::FontId::proportional(SMALL_PT));
+            // Scroll bars beside the content, not over it: floating ones covered the ends of
+            // the controls' labels and a table's only row.
+            style.spacing.scroll = egui::style::ScrollStyle::solid();
         });
     }
 }

@@ -194,7 +194,8 @@ pub fn playback_ui(
     if s.mode != Mode::Adept {
         return;
     }
-    ui.horizontal(|ui| {
+    // Wrapped: the answer's "Set Tc" button goes under the row rather than widen the panel.
+    ui.horizontal_wrapped(|ui| {
         let looping = ui.checkbox(&mut s.looping, "Loop the cycle");
         explained(ui, looping, Control::Loop, h);
         shortest_cycle_ui(ui, view, out);

@@ -35,6 +35,9 @@ pub struct HelpState {
     pub tab: HelpTab,
 }
 
+/// The help window's width (points), narrower only on a screen narrower than that.
+const HELP_WIDTH: f32 = 560.0;
+
 pub fn help_window_ui(
     ctx: &egui::Context,
     bounds: egui::Rect,
@@ -42,13 +45,17 @@ pub fn help_window_ui(
     out: &mut Vec<Command>,
 ) {
     let mut open = state.open;
+    // One width for every tab (each wraps its text to it), so the window does not jump when
+    // the tab changes; its height is the user's.
+    let width = HELP_WIDTH.min(bounds.width() - 24.0);
     egui::Window::new("Help")
         .open(&mut open)
         .collapsible(false)
-        .resizable(true)
-        .default_width(520.0)
+        .resizable([false, true])
+        .min_width(width)
+        .max_width(width)
         .default_height(560.0)
-        .default_pos(bounds.center_top() + egui::vec2(-260.0, 16.0))
+        .default_pos(bounds.center_top() + egui::vec2(-width / 2.0, 16.0))
         .constrain_to(bounds)
         .show(ctx, |ui| {
             ui.horizontal(|ui| {
@@ -98,7 +105,7 @@ fn keys_ui(ui: &mut egui::Ui) {
     egui::Grid::new("help_keys").striped(true).show(ui, |ui| {
         for s in &SHORTCUTS {
             ui.monospace(s.keys);
-            ui.label(s.description());
+            ui.add(egui::Label::new(s.description()).wrap());
             ui.end_row();
         }
         ui.monospace(LEAVE_PRESENTATION_KEY);

@@ -100,13 +100,11 @@ fn first_of(lesson: usize) -> Option<LessonProgress> {
 }
 
 fn lesson_picker(ui: &mut egui::Ui, progress: LessonProgress, out: &mut Vec<Command>) {
-    let current = LESSONS.get(progress.lesson).map_or("", |l| l.title);
-    let selected = format!("Lesson {}: {current}", progress.lesson + 1);
-    // Of one width for every title, so the panel and its buttons stay put between lessons.
+    // The number only: the title is on the line below, where it wraps. (A title in the box
+    // widened the panel to fit it, by a different amount for each lesson.)
+    let selected = format!("Lesson {} of {}", progress.lesson + 1, LESSONS.len());
     egui::ComboBox::from_id_salt("lesson_picker")
         .selected_text(&selected)
-        .width(200.0)
-        .truncate()
         .show_ui(ui, |ui| {
             for (i, lesson) in LESSONS.iter().enumerate() {
                 let text = format!("{}. {}", i + 1, lesson.title);

@@ -168,8 +168,12 @@ pub fn plots_ui(
         .max(ui.spacing().interact_size.y)
         + spacing.y;
     let cell = (ui.available_height() - (rows - 1) as f32 * spacing.y) / rows as f32;
-    // A short cell puts title and legend on one line.
-    let one_line = cell < ONE_LINE_BELOW;
+    // A short cell puts title and legend on one line (a narrow one in their compact forms).
+    let header_layout = HeaderLayout {
+        one_line: cell < ONE_LINE_BELOW,
+        narrow: width < FULL_LEGEND_MIN_WIDTH,
+    };
+    let one_line = header_layout.one_line;
     // Titles at body size (readable from a distance), the legend small.
     let title_row = ui.text_style_height(&egui::TextStyle::Body) + spacing.y;
     let header = if one_line {
@@ -186,24 +190,25 @@ pub fn plots_ui(
     for _ in 0..rows {
         ui.horizontal_top(|ui| {
             for cell in cells.by_ref().take(columns) {
-                ui.vertical(|ui| {
-                    ui.set_width(width);
+                fixed_cell(ui, egui::vec2(width, height + header), |ui| {
                     let size = egui::vec2(width, height);
                     let Some(&kind) = cell else {
-                        ui.set_max_height(height + header);
                         if let Some(extra) = extra.take() {
-                            extra(ui);
+                            // Scrolls where the cell is shorter than the metrics.
+                            egui::ScrollArea::vertical()
+                                .id_salt("beside_plots")
+                                .show(ui, extra);
                         }
                         return;
                     };
                     let rect = match time_chart(kind, &view) {
                         Some(chart) => {
                             let lines = (view.follow, view.line_scale, view.cursor_s);
-                            time_chart_ui(ui, &chart, lines, from..=to, (size, one_line))
+                            time_chart_ui(ui, &chart, lines, from..=to, (size, header_layout))
                         }
                         None => {
                             let (rect, scale) =
-                                path_chart_ui(ui, &view, (from, to), (size, one_line));
+                                path_chart_ui(ui, &view, (from, to), (size, header_layout));
                             picked_scale = picked_scale.or(scale);
                             rect
                         }
@@ -215,6 +220,31 @@ pub fn plots_ui(
     }
     (rects, picked_scale)
 }
+
+/// Lays out `contents` top-down in a cell of exactly `size`, clipped to it: whatever a cell
+/// holds, the cells beside it stay where the grid put them.
+fn fixed_cell(ui: &mut egui::Ui, size: egui::Vec2, contents: impl FnOnce(&mut egui::Ui)) {
+    let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let mut cell = ui.new_child(
+        egui::UiBuilder::new()
+            .max_rect(rect)
+            .layout(egui::Layout::top_down(egui::Align::Min)),
+    );
+    cell.shrink_clip_rect(rect);
+    contents(&mut cell);
+}
+
+/// How a chart's title and legend are laid out above it.
+#[derive(Clone, Copy, Debug)]
+struct HeaderLayout {
+    /// The short title and the legend on one line (a short cell).
+    one_line: bool,
+    /// A narrow cell: the short title, and legend names without their "— " line sample.
+    narrow: bool,
+}
+
+/// Cells narrower than this (points) show the short title and a compact legend.
+const FULL_LEGEND_MIN_WIDTH: f32 = 230.0;
 
 /// Cells shorter than this (points) put title and legend on one line. (At 165, 1280×800 put
 /// them on one line, its charts grew from 77 to 95 points, and the app's frame took 4.4 ms
@@ -229,22 +259,26 @@ fn time_chart_ui(
     chart: &Chart<'_>,
     (follow, line_scale, cursor): (bool, f32, Option<f64>),
     window: core::ops::RangeInclusive<f64>,
-    (size, one_line): (egui::Vec2, bool),
+    (size, header): (egui::Vec2, HeaderLayout),
 ) -> egui::Rect {
     let (from, to) = (*window.start(), *window.end());
     let title = format!("{} ({})", chart.title, chart.unit);
+    let short = format!("{} ({})", chart.short_title, chart.unit);
     let hidden_id = ui.make_persistent_id((chart.id, "hidden"));
     let mut hidden: [bool; 4] = ui.data(|d| d.get_temp(hidden_id)).unwrap_or_default();
-    if one_line {
+    if header.one_line {
         ui.horizontal(|ui| {
-            let short = format!("{} ({})", chart.short_title, chart.unit);
             ui.label(egui::RichText::new(short).small().strong())
                 .on_hover_text(title);
-            legend_ui(ui, chart, &mut hidden, from);
+            legend_ui(ui, chart, &mut hidden, (from, header.narrow));
         });
     } else {
-        title_ui(ui, &title);
-        legend_ui(ui, chart, &mut hidden, from);
+        if header.narrow {
+            title_ui(ui, &short).on_hover_text(title);
+        } else {
+            title_ui(ui, &title);
+        }
+        legend_ui(ui, chart, &mut hidden, (from, header.narrow));
     }
     ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
     chart_ui(
@@ -282,13 +316,17 @@ pub fn torque_run_ui(
     };
     let end = history.latest_t_s().unwrap_or(1.0);
     let lines = (false, line_scale, None);
-    time_chart_ui(ui, &chart, lines, 0.0..=end, (size, false));
+    let header = HeaderLayout {
+        one_line: false,
+        narrow: size.x < FULL_LEGEND_MIN_WIDTH,
+    };
+    time_chart_ui(ui, &chart, lines, 0.0..=end, (size, header));
 }
 
 /// One line (truncated, full text on hover): a wrapped title would make the contents taller
 /// than the height computed for them, and the panel would grow.
-fn title_ui(ui: &mut egui::Ui, title: &str) {
-    ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate());
+fn title_ui(ui: &mut egui::Ui, title: &str) -> egui::Response {
+    ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate())
 }
 
 /// The paper's panel (d): desired and actual plate path in the x–z plane over the window, the
@@ -297,8 +335,9 @@ fn path_chart_ui(
     ui: &mut egui::Ui,
     view: &PlotsView<'_>,
     (from, to): (f64, f64),
-    (size, one_line): (egui::Vec2, bool),
+    (size, header): (egui::Vec2, HeaderLayout),
 ) -> (egui::Rect, Option<u16>) {
+    let one_line = header.one_line;
     let requested = view.path_error_scale;
     let mut picked = requested;
     // The overlaid runs are drawn at the same magnification, so their errors count too.
@@ -310,7 +349,11 @@ fn path_chart_ui(
     let scale = readable_path_scale(requested, max_error_mm);
     let title = "Plate path in x–z (mm)";
     if !one_line {
-        title_ui(ui, title);
+        if header.narrow {
+            title_ui(ui, "x–z (mm)").on_hover_text(title);
+        } else {
+            title_ui(ui, title);
+        }
     }
     ui.horizontal(|ui| {
         ui.spacing_mut().item_spacing.x = 6.0;
@@ -318,15 +361,16 @@ fn path_chart_ui(
             ui.label(egui::RichText::new("x–z (mm)").small().strong())
                 .on_hover_text(title);
         }
-        ui.label(egui::RichText::new("— desired").small().color(DESIRED_PATH));
-        ui.label(
-            egui::RichText::new("— actual, error ×")
-                .small()
-                .color(ACTUAL_PATH),
-        )
-        .on_hover_text(
-            "Drawn at desired − k·(desired − actual): the tracking error magnified k times",
-        );
+        let (desired, actual) = if header.narrow {
+            ("desired", "actual ×")
+        } else {
+            ("— desired", "— actual, error ×")
+        };
+        ui.label(egui::RichText::new(desired).small().color(DESIRED_PATH));
+        ui.label(egui::RichText::new(actual).small().color(ACTUAL_PATH))
+            .on_hover_text(
+                "Drawn at desired − k·(desired − actual): the tracking error magnified k times",
+            );
         egui::ComboBox::from_id_salt("path_error_scale")
             .selected_text(egui::RichText::new(requested.to_string()).small())
             .width(44.0)
@@ -551,7 +595,13 @@ pub fn law_profile_ui(ui: &mut egui::Ui, law: h4_core::MotionLaw) {
 
 /// The series names in their colours, above the chart (a legend inside it would hide the newest
 /// samples at the right edge). Clicking a name hides or shows its series.
-fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4], from: f64) {
+/// A narrow cell's legend gives the names alone, without their "— " line sample.
+fn legend_ui(
+    ui: &mut egui::Ui,
+    c: &Chart<'_>,
+    hidden: &mut [bool; 4],
+    (from, narrow): (f64, bool),
+) {
     ui.horizontal(|ui| {
         ui.set_max_width(ui.available_width());
         ui.spacing_mut().item_spacing.x = 6.0;
@@ -561,7 +611,8 @@ fn legend_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &mut [bool; 4], from: f64
             } else {
                 *color
             };
-            let mut text = egui::RichText::new(format!("— {name}"))
+            let sample = if narrow { "" } else { "— " };
+            let mut text = egui::RichText::new(format!("{sample}{name}"))
                 .small()
                 .color(color);
             if *off {
@@ -592,10 +643,25 @@ fn coinciding_ui(ui: &mut egui::Ui, c: &Chart<'_>, hidden: &[bool; 4], from: f64
         .filter(|&(i, j)| c.current[i].coincides_with(&c.current[j], from))
         .map(|(i, j)| format!("{} = {}", c.names[i], c.names[j]))
         .collect();
-    if !pairs.is_empty() {
-        ui.label(egui::RichText::new(pairs.join(", ")).small().weak())
-            .on_hover_text("These curves coincide (the cycle moves these legs alike): the later one hides the earlier. Click a name to hide one.");
+    if pairs.is_empty() {
+        return;
     }
+    let pairs = pairs.join(", ");
+    let explained = format!("{pairs}: these curves coincide (the cycle moves these legs alike), the later one hides the earlier. Click a name to hide one.");
+    let full = egui::WidgetText::from(egui::RichText::new(&pairs).small()).into_galley(
+        ui,
+        Some(egui::TextWrapMode::Extend),
+        f32::INFINITY,
+        egui::TextStyle::Small,
+    );
+    // Where the pairs do not fit beside the names, a sign stands for them.
+    let shown = if full.size().x <= ui.available_width() {
+        pairs
+    } else {
+        "(=)".to_owned()
+    };
+    ui.label(egui::RichText::new(shown).small().weak())
+        .on_hover_text(explained);
 }
 
 fn chart_ui(
@@ -749,18 +815,21 @@ fn nice_marks(input: &GridInput, min_label_steps: f64) -> Vec<GridMark> {
         .collect()
 }
 
-/// A 5·10ⁿ step that labels only one value in range (a short chart of ±44 mrad: only "0") made
-/// 4·10ⁿ when that is still far enough apart and labels more ("−40, 0, 40").
+/// A step that labels only one value in range (a short chart of ±44 mrad: only "0"; of
+/// ±0.87 mm, only "0" too) made the largest smaller one from 8, 6, 5, 4, 3, 2.5, 2, 1.5 ·10ⁿ
+/// that is still far enough apart and labels two or more ("−40, 0, 40"; "−0.8, 0, 0.8").
 fn with_two_labels(step: f64, floor: f64, (min, max): (f64, f64)) -> f64 {
     let labels = |s: f64| (max / s).floor() - (min / s).ceil() + 1.0;
-    let mantissa = step / 10_f64.powf(step.log10().floor());
-    let smaller = 0.8 * step;
-    let worth_it = labels(step) < 2.0 && labels(smaller) > labels(step);
-    if (mantissa - 5.0).abs() < 1e-6 && smaller >= floor * (1.0 - 1e-9) && worth_it {
-        smaller
-    } else {
-        step
+    if labels(step) >= 2.0 {
+        return step;
     }
+    let magnitude = 10_f64.powf(step.log10().floor());
+    [1.0, 0.1]
+        .into_iter()
+        .flat_map(|scale| [8.0, 6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5].map(|m| m * scale * magnitude))
+        .filter(|s| *s < step * (1.0 - 1e-9) && *s >= floor * (1.0 - 1e-9))
+        .find(|s| labels(*s) >= 2.0)
+        .unwrap_or(step)
 }
 
 /// Value axis: labels at least 24 points apart (egui_plot fades them in from 20 to 30), so a
@@ -879,6 +948,14 @@ mod tests {
         // Where 5·10ⁿ labels enough, it stays.
         assert_eq!(majors((-60.0, 60.0), 10.33), [-50.0, 0.0, 50.0]);
         assert_eq!(majors((-4.44, 4.44), 1.033), [-4.0, 0.0, 4.0]);
+        // ±0.87 mm in a chart 76 points tall: a 1 mm step labels only 0; 0.8 labels three.
+        let got = majors((-0.87, 0.87), 1.74 / 76.0 * 8.0);
+        let want = [-0.8, 0.0, 0.8];
+        assert_eq!(got.len(), want.len(), "{got:?}");
+        assert!(
+            got.iter().zip(want).all(|(g, w)| (g - w).abs() < 1e-12),
+            "{got:?}"
+        );
     }
 
     #[test]

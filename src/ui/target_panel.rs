@@ -68,7 +68,7 @@ pub fn target_ui(
                         egui::DragValue::new(v)
                             .update_while_editing(false)
                             .speed(1.0)
-                            .fixed_decimals(1)
+                            .custom_formatter(|v, _| fmt(v, 1))
                             .range(range),
                     )
                     .labelled_by(name.id);
@@ -86,7 +86,7 @@ pub fn target_ui(
                     egui::DragValue::new(&mut deg)
                         .update_while_editing(false)
                         .speed(0.5)
-                        .fixed_decimals(1)
+                        .custom_formatter(|v, _| fmt(v, 1))
                         .range(b.alpha_rad.start().to_degrees()..=b.alpha_rad.end().to_degrees()),
                 )
                 .labelled_by(name.id);
