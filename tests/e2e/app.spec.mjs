@@ -1072,7 +1072,17 @@ async function main() {
       await v.screenshot(shot);
       assert(Math.abs(st.ppp - vp.dpr * st.zoom) < 1e-3,
         `pixels_per_point ${st.ppp}, expected the device pixel ratio ${vp.dpr} × the zoom ${st.zoom}`);
-      const notes = checkLayout(v, st, vp, ESSENTIAL);
+      const paused = checkLayout(v, st, vp, ESSENTIAL);
+      // Playing, the legends grow (the curves that coincide, "e1 = e2, e3 = e4"): a legend too
+      // long for its cell once pushed the next plot out of the window.
+      const from = v.uiStates.length;
+      await v.click('play', st);
+      const run = await v.waitForUi((u) => u.playing && u.sim_time_s >= st.sim_time_s + 0.3, {
+        from, what: 'sim_time_s to grow by 0.3 s after Play',
+      });
+      await v.screenshot(shot.replace('.png', '-playing.png'));
+      checkLayout(v, run, vp, ESSENTIAL);
+      const notes = `${paused}; playing at t = ${run.sim_time_s.toFixed(2)} s: all inside`;
       if (!vp.present) return notes;
       // Presentation mode (key F): larger text, the 3D view bigger, one plot, Play still there.
       // Keys reach egui while its canvas has focus: click an empty corner of the 3D view.
