@@ -32,7 +32,7 @@ pub const MODEL_LIMITS: [ModelLimit; 7] = [
     },
     ModelLimit {
         title: "Friction",
-        explanation: "Motor friction is off by default. Stiff friction (or a stiff servo) needs a shorter integration step: the simulation picks one by itself; a step set by hand that is too long is refused, and the message gives the longest stable one.",
+        explanation: "Motor friction is off by default. Stiff friction (or a stiff servo) needs a shorter integration step: the simulation picks one by itself. A step set by hand (`h4 run --dt`) that is too long is refused, and the message gives the longest stable one.",
     },
     ModelLimit {
         title: "Singularities",
