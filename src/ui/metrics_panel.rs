@@ -17,7 +17,7 @@ const LABELS: [&str; 7] = [
 ];
 
 fn label(ui: &mut egui::Ui, text: &str) {
-    let response = ui.label(text);
+    let response = ui.add(egui::Label::new(text).wrap());
     if let Some(meaning) = crate::help::meaning(text) {
         response.on_hover_text(meaning);
     }
@@ -46,12 +46,19 @@ fn flagged_row(ui: &mut egui::Ui, text: &str, value: String, why: Option<String>
 /// Row spacing of the grid in a plot cell (points), where every row must fit its height.
 const COMPACT_ROW_SPACING: f32 = 0.0;
 
+/// Room kept for a value ("14.72", "95.8 %") beside its name in a plot cell (points).
+const COMPACT_VALUE_WIDTH: f32 = 64.0;
+
 fn metrics_grid(ui: &mut egui::Ui, id: &str, m: &Metrics, max_torque_nm: f64, compact: bool) {
     let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
     let [max_e, rms_e, plate, torque, saturated, speed, over] = LABELS;
     let mut grid = egui::Grid::new(id).num_columns(2).striped(true);
     if compact {
-        grid = grid.spacing([ui.spacing().item_spacing.x, COMPACT_ROW_SPACING]);
+        // In a narrow cell the names wrap, so the values beside them stay in sight.
+        let names_max = (ui.available_width() - COMPACT_VALUE_WIDTH).max(COMPACT_VALUE_WIDTH);
+        grid = grid
+            .spacing([ui.spacing().item_spacing.x, COMPACT_ROW_SPACING])
+            .max_col_width(names_max);
     }
     grid.show(ui, |ui| {
         row(
