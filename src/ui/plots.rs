@@ -273,11 +273,7 @@ fn time_chart_ui(
             legend_ui(ui, chart, &mut hidden, (from, header.narrow));
         });
     } else {
-        if header.narrow {
-            title_ui(ui, &short).on_hover_text(title);
-        } else {
-            title_ui(ui, &title);
-        }
+        header_title_ui(ui, header, &title, &short);
         legend_ui(ui, chart, &mut hidden, (from, header.narrow));
     }
     ui.data_mut(|d| d.insert_temp(hidden_id, hidden));
@@ -329,6 +325,15 @@ fn title_ui(ui: &mut egui::Ui, title: &str) -> egui::Response {
     ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate())
 }
 
+/// A chart's title above its legend: the short one in a narrow cell, the full one on hover.
+fn header_title_ui(ui: &mut egui::Ui, header: HeaderLayout, full: &str, short: &str) {
+    if header.narrow {
+        title_ui(ui, short).on_hover_text(full);
+    } else {
+        title_ui(ui, full);
+    }
+}
+
 /// The paper's panel (d): desired and actual plate path in the x–z plane over the window, the
 /// actual one's error magnified so a lag of a few tenths of a millimetre shows.
 fn path_chart_ui(
@@ -349,11 +354,7 @@ fn path_chart_ui(
     let scale = readable_path_scale(requested, max_error_mm);
     let title = "Plate path in x–z (mm)";
     if !one_line {
-        if header.narrow {
-            title_ui(ui, "x–z (mm)").on_hover_text(title);
-        } else {
-            title_ui(ui, title);
-        }
+        header_title_ui(ui, header, title, "x–z (mm)");
     }
     ui.horizontal(|ui| {
         ui.spacing_mut().item_spacing.x = 6.0;

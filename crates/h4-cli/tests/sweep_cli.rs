@@ -436,26 +436,18 @@ fn min_cycle_refuses_unknown_laws_and_bad_limits() {
         ]),
         "--accel-fraction must be in [0.001, 0.5], got 0.9",
     );
-    assert_one_line_error(
-        &h4(&[
-            "min-cycle",
-            "--controller",
-            "dynamic",
-            "--torque-limit",
-            "nan",
-        ]),
-        "--torque-limit must be in [0.001, 10000] N·m, got NaN",
-    );
-    assert_one_line_error(
-        &h4(&[
-            "min-cycle",
-            "--controller",
-            "dynamic",
-            "--torque-limit",
-            "1e308",
-        ]),
-        "--torque-limit must be in [0.001, 10000] N·m, got 1.000e308",
-    );
+    for (limit, shown) in [("nan", "NaN"), ("1e308", "1.000e308")] {
+        assert_one_line_error(
+            &h4(&[
+                "min-cycle",
+                "--controller",
+                "dynamic",
+                "--torque-limit",
+                limit,
+            ]),
+            &format!("--torque-limit must be in [0.001, 10000] N·m, got {shown}"),
+        );
+    }
     assert_one_line_error(
         &h4(&[
             "min-cycle",

@@ -45,16 +45,20 @@ pub fn workspace(params: Params, args: &WorkspaceArgs) -> anyhow::Result<()> {
     if args.mode > 15 {
         bail!("working mode must be 0..15, got {}", args.mode);
     }
-    let (plane, v_range) = match (args.z, args.y) {
-        (Some(z_m), None) => (SlicePlane::Horizontal { z_m }, XY_RANGE_M),
-        (None, Some(y_m)) => (SlicePlane::Vertical { y_m }, Z_RANGE_M),
+    // The plane, the other axis's range, and the level's own flag and range.
+    let (plane, v_range, (flag, level_m, (low, high))) = match (args.z, args.y) {
+        (Some(z_m), None) => (
+            SlicePlane::Horizontal { z_m },
+            XY_RANGE_M,
+            ("--z", z_m, Z_RANGE_M),
+        ),
+        (None, Some(y_m)) => (
+            SlicePlane::Vertical { y_m },
+            Z_RANGE_M,
+            ("--y", y_m, XY_RANGE_M),
+        ),
         _ => bail!("give exactly one of --z (a horizontal slice) or --y (a vertical one)"),
     };
-    let (level_m, level_range) = match plane {
-        SlicePlane::Horizontal { z_m } => (z_m, ("--z", Z_RANGE_M)),
-        SlicePlane::Vertical { y_m } => (y_m, ("--y", XY_RANGE_M)),
-    };
-    let (flag, (low, high)) = level_range;
     if !(low..=high).contains(&level_m) {
         bail!("{flag} must be in [{low}, {high}] m, the slices' extent, got {level_m:.3e}");
     }
